@@ -1,0 +1,736 @@
+#pragma once
+/// The Adaptive Belief Tree solver (Kurniawati & Yadav, ISRR 2013).
+///
+/// `Solver<Model>` owns three things: the belief tree (belief nodes, the action
+/// nodes under each, observation edges to child beliefs), the histories (every
+/// sampled episode stored entry by entry: state, action, reward, and the belief
+/// node the entry reached), and the pool of distinct states the entries use.
+/// A belief is represented by the entries that reach its node (its particles).
+///
+/// `improve(budget)` samples episodes from the current belief: each descends by
+/// UCB1 (untried actions first, in random order), takes one untried action, and
+/// values the new leaf with the model's heuristic or a rollout; the episode's
+/// discounted returns are then added to the action nodes it passed (mean
+/// backup). `best_action()` is the root action with the highest mean return.
+/// `update(action, observation)` re-roots the tree at the matching child, frees
+/// every node and entry that is no longer reachable (storage is rebuilt compact,
+/// so memory does not grow from one step to the next), and tops the new root's
+/// particles up to a minimum by rejection sampling through the model, then by
+/// likelihood weighting and by the model's own particle generation where the
+/// model offers them.
+///
+/// Storage is contiguous and addressed by 32-bit indices; the episode loop makes
+/// no virtual call, and allocates only when a vector grows. Everything random
+/// comes from one `abt::Rng` seeded from the options, so the same seed and the
+/// same episode budget give the same tree, actions and statistics.
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <ctime>
+#include <limits>
+#include <optional>
+#include <span>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "abt/budget.hpp"
+#include "abt/detail/state_pool.hpp"
+#include "abt/errors.hpp"
+#include "abt/model.hpp"
+#include "abt/random.hpp"
+
+namespace abt {
+
+/// How a new leaf of the tree gets its first value.
+enum class LeafValuation {
+  automatic,  ///< the model's heuristic when it has one, else a rollout
+  heuristic,  ///< the model's heuristic (a model without one is an error)
+  rollout,    ///< simulate the rollout policy (the model's, or uniform random)
+};
+
+struct SolverOptions {
+  /// c in UCB1: mean Q + c * sqrt(ln N / n). Scale it to the reward range.
+  double exploration = 1.0;
+  /// Episodes stop this many steps below the current root (value 0 beyond).
+  std::size_t max_depth = 90;
+  /// Episodes also stop where discount^depth falls below this (0: never).
+  double discount_cutoff = 0.0;
+  /// update() tops the new root up to this many particles.
+  std::size_t min_particles = 1000;
+  /// Particles sampled from the initial belief when the solver starts.
+  std::size_t initial_particles = 1000;
+  LeafValuation leaf = LeafValuation::automatic;
+  /// At most this many rollout steps per leaf (also bounded by max_depth).
+  std::size_t rollout_depth = 90;
+  /// Rejection-sampling attempts allowed per missing particle in update().
+  std::size_t replenish_attempts_per_particle = 100;
+  std::uint64_t seed = 0;
+};
+
+enum class ImproveStatus {
+  budget_spent,    ///< a limit of the budget was reached
+  stopped,         ///< the budget's stop token was triggered
+  no_particles,    ///< the current belief is empty (after a depletion)
+};
+
+struct ImproveResult {
+  std::size_t episodes = 0;
+  std::size_t model_steps = 0;  ///< calls of the model's step(), rollouts included
+  ImproveStatus status = ImproveStatus::budget_spent;
+};
+
+enum class UpdateStatus {
+  ok,                  ///< the child existed with at least min_particles particles
+  replenished,         ///< the child existed; particles were added to it
+  unseen_observation,  ///< no episode had seen this observation; a new belief was sampled
+  depleted,            ///< no state consistent with the observation was found
+};
+
+struct UpdateResult {
+  UpdateStatus status = UpdateStatus::ok;
+  std::size_t particles = 0;  ///< particles of the new root
+  std::size_t added = 0;      ///< of which replenishment added
+};
+
+/// Sizes of what the solver holds.
+struct TreeStats {
+  std::size_t belief_nodes = 0;
+  std::size_t action_nodes = 0;
+  std::size_t observation_edges = 0;
+  std::size_t history_entries = 0;
+  std::size_t histories = 0;
+  std::size_t states = 0;
+  std::size_t root_particles = 0;
+  std::size_t bytes = 0;  ///< memory held by the solver's containers (capacity)
+};
+
+template <class Model>
+class Solver {
+  static_assert(check_model<Model>());
+
+ public:
+  using State = typename Model::State;
+  using Action = typename Model::Action;
+  using Observation = typename Model::Observation;
+  using Key = ObservationKey<Model>;
+
+  /// One root action's statistics.
+  struct ActionValue {
+    Action action;
+    double mean_return = 0.0;
+    std::size_t visits = 0;
+  };
+
+  explicit Solver(Model model, SolverOptions options = {})
+      : model_(std::move(model)), options_(options), rng_(options.seed) {
+    validate(options_);
+    discount_ = static_cast<double>(model_.discount());
+    if (!(discount_ > 0.0 && discount_ <= 1.0)) {
+      detail::raise<ModelError>("abt::Solver: the model's discount() is " +
+                                std::to_string(discount_) + ", outside (0, 1]");
+    }
+    if constexpr (!HasHeuristic<Model>) {
+      if (options_.leaf == LeafValuation::heuristic) {
+        detail::raise<InvalidArgument>(
+            "abt::SolverOptions::leaf is heuristic, but the model has no heuristic_value()");
+      }
+    }
+    depth_limit_ = effective_depth_limit();
+    reset();
+  }
+
+  /// Forgets everything and starts again from the initial belief.
+  void reset() {
+    clear_storage();
+    belief_nodes_.emplace_back();
+    at_initial_belief_ = true;
+    for (std::size_t i = 0; i < options_.initial_particles; ++i) {
+      add_particle(model_.sample_initial_state(rng_));
+    }
+  }
+
+  /// Samples episodes from the current belief until the budget is spent.
+  ImproveResult improve(const Budget& budget) {
+    if (!budget.bounded()) {
+      detail::raise<InvalidArgument>(
+          "abt::Solver::improve: the budget sets no limit (episodes, wall time, CPU time or a "
+          "stop token)");
+    }
+    ImproveResult result;
+    if (!at_initial_belief_ && belief_nodes_[kRoot].particles.empty()) {
+      result.status = ImproveStatus::no_particles;
+      return result;
+    }
+    const std::size_t steps_before = model_steps_;
+    const auto wall_start = std::chrono::steady_clock::now();
+    const std::clock_t cpu_start = std::clock();
+    const double cpu_limit = std::chrono::duration<double>(budget.cpu_time).count();
+    for (;;) {
+      if (budget.max_episodes > 0 && result.episodes >= budget.max_episodes) break;
+      if (budget.stop.stop_requested()) {
+        result.status = ImproveStatus::stopped;
+        break;
+      }
+      if (budget.wall_time.count() > 0 &&
+          std::chrono::steady_clock::now() - wall_start >= budget.wall_time) {
+        break;
+      }
+      if (cpu_limit > 0.0 &&
+          static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC >= cpu_limit) {
+        break;
+      }
+      run_one_episode();
+      ++result.episodes;
+    }
+    result.model_steps = model_steps_ - steps_before;
+    return result;
+  }
+
+  /// The root action with the highest mean return, or nothing when no episode
+  /// has tried any action yet (an empty or terminal belief, or no budget).
+  [[nodiscard]] std::optional<Action> best_action() const {
+    const std::uint32_t best = best_root_action_node();
+    if (best == kNone) return std::nullopt;
+    return actions_[best];
+  }
+
+  /// The best root action's mean return (NaN when no action was tried).
+  [[nodiscard]] double root_value() const {
+    const std::uint32_t best = best_root_action_node();
+    if (best == kNone) return std::numeric_limits<double>::quiet_NaN();
+    return action_nodes_[best].total / action_nodes_[best].visits;
+  }
+
+  /// Statistics of every action at the root, in the model's action order.
+  [[nodiscard]] std::vector<ActionValue> root_actions() const {
+    std::vector<ActionValue> out;
+    const BeliefNode& root = belief_nodes_[kRoot];
+    for (std::uint32_t i = 0; i < root.n_actions; ++i) {
+      const ActionNode& an = action_nodes_[root.first_action + i];
+      out.push_back({actions_[root.first_action + i],
+                     an.visits ? an.total / an.visits : 0.0, an.visits});
+    }
+    return out;
+  }
+
+  /// Moves the root to the belief reached by taking `action` and receiving
+  /// `observation`, prunes the rest, and replenishes the particles.
+  UpdateResult update(const Action& action, const Observation& observation) {
+    const Key key = key_of(observation);
+    const std::uint32_t child = find_child(action, key);
+
+    // The states of the old root, with multiplicity: the prior for rejection.
+    std::vector<State> previous;
+    const BeliefNode& root = belief_nodes_[kRoot];
+    previous.reserve(root.particles.size());
+    for (std::uint32_t e : root.particles) previous.push_back(pool_[entries_[e].state]);
+    if (at_initial_belief_) {
+      // The initial belief is known exactly: draw fresh samples from it rather
+      // than relying on the particles that happened to be stored.
+      const std::size_t extra = std::max(options_.min_particles, previous.size());
+      for (std::size_t i = 0; i < extra; ++i) previous.push_back(model_.sample_initial_state(rng_));
+    }
+
+    UpdateResult result;
+    if (child == kNone) {
+      clear_storage();
+      belief_nodes_.emplace_back();
+      result.status = UpdateStatus::unseen_observation;
+    } else {
+      reroot(child);
+    }
+    at_initial_belief_ = false;
+
+    const std::size_t before = belief_nodes_[kRoot].particles.size();
+    if (before < options_.min_particles) {
+      replenish(previous, action, observation, key, options_.min_particles - before);
+    }
+    result.particles = belief_nodes_[kRoot].particles.size();
+    result.added = result.particles - before;
+    if (result.particles == 0) {
+      result.status = UpdateStatus::depleted;
+    } else if (child != kNone && result.added > 0) {
+      result.status = UpdateStatus::replenished;
+    }
+    return result;
+  }
+
+  [[nodiscard]] TreeStats stats() const {
+    TreeStats s;
+    s.belief_nodes = belief_nodes_.size();
+    s.action_nodes = action_nodes_.size();
+    s.observation_edges = edges_.size();
+    s.history_entries = entries_.size();
+    s.histories = histories_.size();
+    s.states = pool_.size();
+    s.root_particles = belief_nodes_[kRoot].particles.size();
+    s.bytes = pool_.bytes() + belief_nodes_.capacity() * sizeof(BeliefNode) +
+              action_nodes_.capacity() * sizeof(ActionNode) +
+              actions_.capacity() * sizeof(Action) + edges_.capacity() * sizeof(Edge) +
+              entries_.capacity() * sizeof(Entry) + histories_.capacity() * sizeof(std::uint32_t);
+    for (const BeliefNode& b : belief_nodes_) s.bytes += b.particles.capacity() * sizeof(std::uint32_t);
+    return s;
+  }
+
+  /// The states of the current root's particles (with multiplicity).
+  [[nodiscard]] std::vector<State> root_particles() const {
+    std::vector<State> out;
+    for (std::uint32_t e : belief_nodes_[kRoot].particles) out.push_back(pool_[entries_[e].state]);
+    return out;
+  }
+
+  /// Changes the depth limit (counted from the current root), for example to
+  /// plan to a horizon fixed from the initial belief.
+  void set_max_depth(std::size_t depth) {
+    options_.max_depth = depth;
+    depth_limit_ = effective_depth_limit();
+  }
+
+  [[nodiscard]] const Model& model() const { return model_; }
+  [[nodiscard]] const SolverOptions& options() const { return options_; }
+
+ private:
+  static constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+  static constexpr std::uint32_t kRoot = 0;
+
+  struct BeliefNode {
+    std::vector<std::uint32_t> particles;  ///< entries that reach this belief
+    std::uint32_t first_action = kNone;    ///< block of n_actions action nodes
+    std::uint32_t n_actions = 0;
+    std::uint32_t n_tried = 0;  ///< action nodes with at least one visit
+    std::uint32_t visits = 0;   ///< sum of the action nodes' visits
+  };
+  struct ActionNode {
+    double total = 0.0;  ///< sum of the returns of the entries that took it
+    std::uint32_t visits = 0;
+    std::uint32_t first_edge = kNone;
+  };
+  struct Edge {
+    Key key;
+    std::uint32_t child;
+    std::uint32_t next;
+  };
+  /// One step of a stored episode. The entries of an episode are contiguous;
+  /// `histories_` holds the index of each episode's first entry.
+  struct Entry {
+    std::uint32_t state;
+    std::uint32_t belief;
+    std::uint32_t action_node;  ///< kNone on an episode's last entry
+    double reward;
+  };
+
+  static void validate(const SolverOptions& o) {
+    auto bad = [](const std::string& what) {
+      detail::raise<InvalidArgument>("abt::SolverOptions: " + what);
+    };
+    if (!(o.exploration >= 0.0) || !std::isfinite(o.exploration)) {
+      bad("exploration is " + std::to_string(o.exploration) + "; it must be finite and >= 0");
+    }
+    if (o.max_depth == 0) bad("max_depth is 0; it must be at least 1");
+    if (!(o.discount_cutoff >= 0.0 && o.discount_cutoff < 1.0)) {
+      bad("discount_cutoff is " + std::to_string(o.discount_cutoff) + "; it must be in [0, 1)");
+    }
+    if (o.initial_particles == 0) bad("initial_particles is 0; it must be at least 1");
+    if (o.replenish_attempts_per_particle == 0) {
+      bad("replenish_attempts_per_particle is 0; it must be at least 1");
+    }
+  }
+
+  std::size_t effective_depth_limit() const {
+    std::size_t limit = options_.max_depth;
+    if (options_.discount_cutoff > 0.0 && discount_ < 1.0) {
+      const double d = std::ceil(std::log(options_.discount_cutoff) / std::log(discount_));
+      if (d < static_cast<double>(limit)) limit = std::max<std::size_t>(1, static_cast<std::size_t>(d));
+    }
+    return limit;
+  }
+
+  void clear_storage() {
+    std::vector<BeliefNode>().swap(belief_nodes_);
+    std::vector<ActionNode>().swap(action_nodes_);
+    std::vector<Action>().swap(actions_);
+    std::vector<Edge>().swap(edges_);
+    std::vector<Entry>().swap(entries_);
+    std::vector<std::uint32_t>().swap(histories_);
+    pool_.reset();
+  }
+
+  Key key_of(const Observation& o) const {
+    if constexpr (HasObservationKey<Model>) {
+      return model_.observation_key(o);
+    } else {
+      return o;
+    }
+  }
+
+  static std::uint32_t index(std::size_t i) {
+    if (i >= kNone) detail::raise<LogicError>("abt::Solver: more than 2^32 - 1 tree items");
+    return static_cast<std::uint32_t>(i);
+  }
+
+  /// Adds a one-entry history holding `state` at the root.
+  void add_particle(const State& state) {
+    histories_.push_back(index(entries_.size()));
+    push_entry(state, kRoot);
+  }
+
+  std::uint32_t push_entry(const State& state, std::uint32_t belief) {
+    const std::uint32_t e = index(entries_.size());
+    entries_.push_back(Entry{pool_.intern(state), belief, kNone, 0.0});
+    belief_nodes_[belief].particles.push_back(e);
+    return e;
+  }
+
+  std::uint32_t best_root_action_node() const {
+    const BeliefNode& root = belief_nodes_[kRoot];
+    std::uint32_t best = kNone;
+    double best_q = -std::numeric_limits<double>::infinity();
+    for (std::uint32_t i = root.first_action; i < root.first_action + root.n_actions; ++i) {
+      const ActionNode& an = action_nodes_[i];
+      if (an.visits == 0) continue;
+      const double q = an.total / an.visits;
+      if (q > best_q) {
+        best_q = q;
+        best = i;
+      }
+    }
+    return best;
+  }
+
+  std::uint32_t find_child(const Action& action, const Key& key) const {
+    const BeliefNode& root = belief_nodes_[kRoot];
+    for (std::uint32_t i = root.first_action; i < root.first_action + root.n_actions; ++i) {
+      if (!(actions_[i] == action)) continue;
+      return find_edge(i, key);
+    }
+    return kNone;
+  }
+
+  std::uint32_t find_edge(std::uint32_t action_node, const Key& key) const {
+    for (std::uint32_t e = action_nodes_[action_node].first_edge; e != kNone; e = edges_[e].next) {
+      if (edges_[e].key == key) return edges_[e].child;
+    }
+    return kNone;
+  }
+
+  /// Gives belief `b` its action nodes, from the legal actions of `s`.
+  void expand(std::uint32_t b, const State& s) {
+    auto&& legal = model_.actions(s);
+    const auto n = std::ranges::size(legal);
+    if (n == 0) {
+      detail::raise<ModelError>("abt::Solver: the model's actions() returned no action for a "
+                                "non-terminal state");
+    }
+    const std::uint32_t first = index(action_nodes_.size());
+    for (const auto& a : legal) {
+      actions_.push_back(static_cast<Action>(a));
+      action_nodes_.emplace_back();
+    }
+    belief_nodes_[b].first_action = first;
+    belief_nodes_[b].n_actions = index(n);
+  }
+
+  /// UCB1 with untried actions first, chosen uniformly among the untried.
+  std::uint32_t select_action(std::uint32_t b) {
+    const BeliefNode& node = belief_nodes_[b];
+    const std::uint32_t first = node.first_action;
+    if (node.n_tried < node.n_actions) {
+      auto pick = uniform_index(rng_, node.n_actions - node.n_tried);
+      for (std::uint32_t i = first;; ++i) {
+        if (action_nodes_[i].visits == 0 && pick-- == 0) return i;
+      }
+    }
+    const double log_n = std::log(static_cast<double>(node.visits));
+    std::uint32_t best = first;
+    double best_score = -std::numeric_limits<double>::infinity();
+    for (std::uint32_t i = first; i < first + node.n_actions; ++i) {
+      const ActionNode& an = action_nodes_[i];
+      const double n = an.visits;
+      const double score = an.total / n + options_.exploration * std::sqrt(log_n / n);
+      if (score > best_score) {
+        best_score = score;
+        best = i;
+      }
+    }
+    return best;
+  }
+
+  double leaf_value(const State& s, std::size_t depth) {
+    if (depth >= depth_limit_) return 0.0;
+    if constexpr (HasHeuristic<Model>) {
+      if (options_.leaf != LeafValuation::rollout) {
+        const double h = static_cast<double>(model_.heuristic_value(s));
+        if (!std::isfinite(h)) {
+          detail::raise<ModelError>("abt::Solver: the model's heuristic_value() returned " +
+                                    std::to_string(h));
+        }
+        return h;
+      }
+    }
+    return rollout(s, depth);
+  }
+
+  double rollout(State s, std::size_t depth) {
+    double value = 0.0;
+    double weight = 1.0;
+    for (std::size_t steps = 0; steps < options_.rollout_depth && depth < depth_limit_;
+         ++steps, ++depth) {
+      if (model_.is_terminal(s)) break;
+      Action a = rollout_action(s);
+      auto st = model_.step(s, a, rng_);
+      ++model_steps_;
+      check_reward(st.reward);
+      value += weight * st.reward;
+      weight *= discount_;
+      if (st.terminal) break;
+      s = std::move(st.next_state);
+    }
+    return value;
+  }
+
+  Action rollout_action(const State& s) {
+    if constexpr (HasRolloutPolicy<Model>) {
+      return model_.rollout_action(s, rng_);
+    } else {
+      auto&& legal = model_.actions(s);
+      const auto n = std::ranges::size(legal);
+      if (n == 0) {
+        detail::raise<ModelError>("abt::Solver: the model's actions() returned no action for a "
+                                  "non-terminal state");
+      }
+      return static_cast<Action>(legal[uniform_index(rng_, n)]);
+    }
+  }
+
+  static void check_reward(double r) {
+    if (!std::isfinite(r)) [[unlikely]] {
+      detail::raise<ModelError>("abt::Solver: the model's step() returned the reward " +
+                                std::to_string(r));
+    }
+  }
+
+  /// One episode: descend by UCB from a sampled root state, expand one new
+  /// belief, value it, and back the discounted returns up the episode.
+  void run_one_episode() {
+    State s = at_initial_belief_ ? model_.sample_initial_state(rng_) : sample_root_state();
+    const std::uint32_t first = index(entries_.size());
+    histories_.push_back(first);
+    push_entry(s, kRoot);
+    std::uint32_t b = kRoot;
+    double leaf = 0.0;
+    for (std::size_t depth = 0;; ++depth) {
+      if (depth >= depth_limit_ || model_.is_terminal(s)) break;
+      if (belief_nodes_[b].first_action == kNone) expand(b, s);
+      const std::uint32_t an = select_action(b);
+      auto st = model_.step(s, actions_[an], rng_);
+      ++model_steps_;
+      check_reward(st.reward);
+      Entry& entry = entries_.back();
+      entry.action_node = an;
+      entry.reward = st.reward;
+      const Key key = key_of(st.observation);
+      std::uint32_t child = find_edge(an, key);
+      const bool is_new = child == kNone;
+      if (is_new) {
+        child = index(belief_nodes_.size());
+        belief_nodes_.emplace_back();
+        edges_.push_back(Edge{key, child, action_nodes_[an].first_edge});
+        action_nodes_[an].first_edge = index(edges_.size() - 1);
+      }
+      s = std::move(st.next_state);
+      push_entry(s, child);
+      if (st.terminal) break;
+      if (is_new) {
+        leaf = leaf_value(s, depth + 1);
+        break;
+      }
+      b = child;
+    }
+    backup(first, leaf);
+  }
+
+  State sample_root_state() {
+    const auto& particles = belief_nodes_[kRoot].particles;
+    return pool_[entries_[particles[uniform_index(rng_, particles.size())]].state];
+  }
+
+  void backup(std::uint32_t first, double leaf) {
+    double g = leaf;
+    for (std::size_t i = entries_.size() - 1; i-- > first;) {
+      const Entry& e = entries_[i];
+      g = e.reward + discount_ * g;
+      ActionNode& an = action_nodes_[e.action_node];
+      an.total += g;
+      BeliefNode& node = belief_nodes_[e.belief];
+      if (an.visits++ == 0) ++node.n_tried;
+      ++node.visits;
+    }
+  }
+
+  /// Rebuilds the storage with `child` (a child of the root) as the new root,
+  /// keeping only its subtree and the suffixes of the histories that reach it.
+  void reroot(std::uint32_t child) {
+    std::vector<BeliefNode> beliefs;
+    std::vector<ActionNode> action_nodes;
+    std::vector<Action> actions;
+    std::vector<Edge> edges;
+    std::vector<std::uint32_t> belief_map(belief_nodes_.size(), kNone);
+    std::vector<std::uint32_t> action_map(action_nodes_.size(), kNone);
+
+    // Breadth-first copy of the subtree; new ids follow the order of discovery.
+    std::vector<std::uint32_t> order{child};
+    belief_map[child] = 0;
+    beliefs.emplace_back();
+    for (std::size_t q = 0; q < order.size(); ++q) {
+      const BeliefNode& old = belief_nodes_[order[q]];
+      BeliefNode& fresh = beliefs[q];
+      fresh.n_actions = old.n_actions;
+      fresh.n_tried = old.n_tried;
+      fresh.visits = old.visits;
+      if (old.first_action == kNone) continue;
+      fresh.first_action = index(action_nodes.size());
+      for (std::uint32_t i = 0; i < old.n_actions; ++i) {
+        const std::uint32_t old_an = old.first_action + i;
+        action_map[old_an] = index(action_nodes.size());
+        ActionNode an = action_nodes_[old_an];
+        an.first_edge = kNone;
+        // Copy the edge list, preserving its order.
+        std::uint32_t last = kNone;
+        for (std::uint32_t e = action_nodes_[old_an].first_edge; e != kNone; e = edges_[e].next) {
+          const std::uint32_t c = edges_[e].child;
+          belief_map[c] = index(order.size());
+          order.push_back(c);
+          beliefs.emplace_back();
+          const std::uint32_t copy = index(edges.size());
+          edges.push_back(Edge{edges_[e].key, belief_map[c], kNone});
+          (last == kNone ? an.first_edge : edges[last].next) = copy;
+          last = copy;
+        }
+        action_nodes.push_back(an);
+        actions.push_back(actions_[old_an]);
+      }
+      // `beliefs` may have grown: `fresh` is not used past this point.
+    }
+
+    // Keep the suffix of every history whose second entry reached `child`.
+    std::vector<Entry> entries;
+    std::vector<std::uint32_t> histories;
+    detail::StatePool<State> pool;
+    for (std::size_t h = 0; h < histories_.size(); ++h) {
+      const std::size_t begin = histories_[h];
+      const std::size_t end = h + 1 < histories_.size() ? histories_[h + 1] : entries_.size();
+      if (end - begin < 2 || entries_[begin + 1].belief != child) continue;
+      histories.push_back(index(entries.size()));
+      for (std::size_t i = begin + 1; i < end; ++i) {
+        const Entry& e = entries_[i];
+        const std::uint32_t nb = belief_map[e.belief];
+        const std::uint32_t id = index(entries.size());
+        entries.push_back(Entry{pool.intern(pool_[e.state]), nb,
+                                e.action_node == kNone ? kNone : action_map[e.action_node],
+                                e.reward});
+        beliefs[nb].particles.push_back(id);
+      }
+    }
+
+    belief_nodes_ = std::move(beliefs);
+    action_nodes_ = std::move(action_nodes);
+    actions_ = std::move(actions);
+    edges_ = std::move(edges);
+    entries_ = std::move(entries);
+    histories_ = std::move(histories);
+    pool_ = std::move(pool);
+  }
+
+  /// Tops the root up with states consistent with (action, observation).
+  void replenish(const std::vector<State>& previous, const Action& action,
+                 const Observation& observation, const Key& key, std::size_t wanted) {
+    std::size_t added = 0;
+    if (!previous.empty()) {
+      const std::size_t attempts = wanted * options_.replenish_attempts_per_particle;
+      for (std::size_t i = 0; i < attempts && added < wanted; ++i) {
+        const State& s = previous[uniform_index(rng_, previous.size())];
+        if (model_.is_terminal(s)) continue;
+        auto st = model_.step(s, action, rng_);
+        if (key_of(st.observation) == key) {
+          add_particle(st.next_state);
+          ++added;
+        }
+      }
+    }
+    if constexpr (HasObservationLikelihood<Model>) {
+      if (added < wanted && !previous.empty()) {
+        added += replenish_weighted(previous, action, observation, wanted - added);
+      }
+    }
+    if constexpr (HasParticleGeneration<Model>) {
+      if (added < wanted) {
+        std::vector<State> generated =
+            model_.generate_particles(std::span<const State>(previous), action, observation,
+                                      wanted - added, rng_);
+        for (State& s : generated) {
+          if (added == wanted) break;
+          add_particle(s);
+          ++added;
+        }
+      }
+    }
+    (void)observation;
+  }
+
+  /// Likelihood weighting: propagate candidates through the model, weight each
+  /// by p(o | a, s'), and resample them systematically.
+  std::size_t replenish_weighted(const std::vector<State>& previous, const Action& action,
+                                 const Observation& observation, std::size_t wanted) {
+    std::vector<State> candidates;
+    std::vector<double> cumulative;
+    candidates.reserve(wanted);
+    cumulative.reserve(wanted);
+    double total = 0.0;
+    for (std::size_t i = 0; i < wanted; ++i) {
+      const State& s = previous[uniform_index(rng_, previous.size())];
+      if (model_.is_terminal(s)) continue;
+      auto st = model_.step(s, action, rng_);
+      const double w = static_cast<double>(model_.observation_likelihood(st.next_state, action,
+                                                                         observation));
+      if (!(w >= 0.0) || !std::isfinite(w)) {
+        detail::raise<ModelError>("abt::Solver: observation_likelihood() returned " +
+                                  std::to_string(w));
+      }
+      if (w == 0.0) continue;
+      total += w;
+      candidates.push_back(std::move(st.next_state));
+      cumulative.push_back(total);
+    }
+    if (total <= 0.0) return 0;
+    const double stride = total / static_cast<double>(wanted);
+    double target = uniform01(rng_) * stride;
+    std::size_t j = 0;
+    for (std::size_t i = 0; i < wanted; ++i, target += stride) {
+      while (j + 1 < cumulative.size() && cumulative[j] < target) ++j;
+      add_particle(candidates[j]);
+    }
+    return wanted;
+  }
+
+  Model model_;
+  SolverOptions options_;
+  Rng rng_;
+  double discount_ = 1.0;
+  std::size_t depth_limit_ = 0;
+  bool at_initial_belief_ = true;
+  std::size_t model_steps_ = 0;
+
+  std::vector<BeliefNode> belief_nodes_;
+  std::vector<ActionNode> action_nodes_;
+  std::vector<Action> actions_;  ///< the action of each action node
+  std::vector<Edge> edges_;
+  std::vector<Entry> entries_;
+  std::vector<std::uint32_t> histories_;  ///< first entry of each history
+  detail::StatePool<State> pool_;
+};
+
+}  // namespace abt

@@ -1,0 +1,307 @@
+#include "abt/solver.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stop_token>
+
+#include "toy_models.hpp"
+
+namespace {
+
+using abt::Budget;
+using abt::Solver;
+using abt::SolverOptions;
+using abt::testing::Coin;
+using abt::testing::Corridor;
+using abt::testing::SingleActionCorridor;
+
+SolverOptions seeded(std::uint64_t seed) {
+  SolverOptions o;
+  o.seed = seed;
+  return o;
+}
+
+TEST(Ucb, TriesEveryActionBeforeRepeatingOne) {
+  Solver<Corridor> solver(Corridor{}, seeded(1));
+  solver.improve(Budget::episodes(2));
+  for (const auto& a : solver.root_actions()) EXPECT_EQ(a.visits, 1u);
+}
+
+TEST(Ucb, FollowsTheUcb1Formula) {
+  // Depth 1 and deterministic rewards: Q0 = 1, Q1 = 0 exactly, so the counts
+  // the solver reaches must be those of UCB1 replayed by hand.
+  Corridor model;
+  SolverOptions options = seeded(2);
+  options.max_depth = 1;
+  options.exploration = 2.0;
+  Solver<Corridor> solver(model, options);
+  constexpr int kEpisodes = 200;
+  solver.improve(Budget::episodes(kEpisodes));
+
+  double n[2] = {1, 1};
+  const double q[2] = {1.0, 0.0};
+  for (int e = 2; e < kEpisodes; ++e) {
+    const double log_n = std::log(n[0] + n[1]);
+    const double s0 = q[0] + 2.0 * std::sqrt(log_n / n[0]);
+    const double s1 = q[1] + 2.0 * std::sqrt(log_n / n[1]);
+    n[s1 > s0 ? 1 : 0] += 1;
+  }
+  const auto root = solver.root_actions();
+  EXPECT_EQ(root[0].visits, static_cast<std::size_t>(n[0]));
+  EXPECT_EQ(root[1].visits, static_cast<std::size_t>(n[1]));
+  EXPECT_DOUBLE_EQ(root[0].mean_return, 1.0);
+  EXPECT_DOUBLE_EQ(root[1].mean_return, 0.0);
+}
+
+TEST(Ucb, ZeroExplorationIsGreedyOnceEveryActionIsTried) {
+  SolverOptions options = seeded(3);
+  options.max_depth = 1;
+  options.exploration = 0.0;
+  Solver<Corridor> solver(Corridor{}, options);
+  solver.improve(Budget::episodes(50));
+  const auto root = solver.root_actions();
+  EXPECT_EQ(root[0].visits, 49u);
+  EXPECT_EQ(root[1].visits, 1u);
+  EXPECT_EQ(solver.best_action(), 0);
+}
+
+TEST(Backup, MeanOfTheEpisodesDiscountedReturns) {
+  // One action, reward 1 a step, heuristic 5 at new leaves, discount 0.9:
+  // episode k expands depth k, so its return is 1 + 0.9 + ... + 0.9^(k-1)
+  // + 0.9^k * 5.
+  SingleActionCorridor model;
+  model.leaf = 5.0;
+  Solver<SingleActionCorridor> solver(model, seeded(4));
+  double sum = 0.0;
+  for (int k = 1; k <= 4; ++k) {
+    solver.improve(Budget::episodes(1));
+    double g = std::pow(0.9, k) * 5.0;
+    for (int i = 0; i < k; ++i) g += std::pow(0.9, i);
+    sum += g;
+    EXPECT_NEAR(solver.root_value(), sum / k, 1e-12) << "after episode " << k;
+  }
+}
+
+TEST(Backup, DepthLimitValuesTheHorizonAtZero) {
+  SingleActionCorridor model;
+  model.leaf = 5.0;
+  SolverOptions options = seeded(5);
+  options.max_depth = 3;
+  Solver<SingleActionCorridor> solver(model, options);
+  solver.improve(Budget::episodes(10));
+  // Episodes 1 and 2 end at new leaves (heuristic), the rest at the horizon.
+  const double expected = (1 + 0.9 * 5 + 1 + 0.9 + 0.81 * 5 + 8 * (1 + 0.9 + 0.81)) / 10;
+  EXPECT_NEAR(solver.root_value(), expected, 1e-12);
+  EXPECT_EQ(solver.stats().belief_nodes, 4u);
+}
+
+TEST(Backup, DiscountCutoffActsAsADepthLimit) {
+  SingleActionCorridor model;
+  SolverOptions options = seeded(5);
+  options.discount_cutoff = 0.8;  // 0.9^2 = 0.81 >= 0.8 > 0.9^3: depth 3
+  Solver<SingleActionCorridor> solver(model, options);
+  solver.improve(Budget::episodes(20));
+  EXPECT_EQ(solver.stats().belief_nodes, 4u);
+}
+
+TEST(Solver, BestActionHasTheHighestMeanReturn) {
+  Solver<Corridor> solver(Corridor{}, seeded(6));
+  solver.improve(Budget::episodes(300));
+  const auto root = solver.root_actions();
+  ASSERT_TRUE(solver.best_action().has_value());
+  const auto best = *solver.best_action();
+  EXPECT_EQ(best, 0);
+  EXPECT_GT(root[0].mean_return, root[1].mean_return);
+  EXPECT_DOUBLE_EQ(solver.root_value(), root[0].mean_return);
+}
+
+TEST(Solver, NoActionBeforeAnyEpisode) {
+  Solver<Coin> solver(Coin{}, seeded(7));
+  EXPECT_FALSE(solver.best_action().has_value());
+  EXPECT_TRUE(std::isnan(solver.root_value()));
+}
+
+TEST(Solver, EveryHistoryHasOneEntryAtTheRoot) {
+  Solver<Coin> solver(Coin{}, seeded(8));
+  solver.improve(Budget::episodes(500));
+  auto s = solver.stats();
+  EXPECT_EQ(s.histories, s.root_particles);
+  solver.update(0, 1);
+  s = solver.stats();
+  EXPECT_EQ(s.histories, s.root_particles);
+}
+
+TEST(Update, KeepsTheBeliefTheObservationImplies) {
+  // After one peek that says 1, P(coin = 1) = 0.9.
+  SolverOptions options = seeded(9);
+  options.min_particles = 4000;
+  Solver<Coin> solver(Coin{}, options);
+  solver.improve(Budget::episodes(2000));
+  const auto result = solver.update(0, 1);
+  EXPECT_NE(result.status, abt::UpdateStatus::depleted);
+  const auto particles = solver.root_particles();
+  ASSERT_GE(particles.size(), 4000u);
+  const double ones = static_cast<double>(std::count(particles.begin(), particles.end(), 1));
+  // Standard error sqrt(0.9 * 0.1 / 4000) = 0.0047; allow 4 of them.
+  EXPECT_NEAR(ones / static_cast<double>(particles.size()), 0.9, 0.019);
+}
+
+TEST(Update, PrunesWhatIsNoLongerReachable) {
+  Solver<Coin> solver(Coin{}, seeded(10));
+  solver.improve(Budget::episodes(3000));
+  const auto before = solver.stats();
+  solver.update(0, 0);
+  const auto after = solver.stats();
+  EXPECT_LT(after.belief_nodes, before.belief_nodes);
+  EXPECT_LT(after.history_entries, before.history_entries);
+  // The kept subtree is one of the peek's two children's: about half of the
+  // peek's share of the tree, never all of it.
+  EXPECT_LT(after.belief_nodes, before.belief_nodes * 3 / 4);
+}
+
+TEST(Update, ReportsAnUnseenObservationAndSamplesANewBelief) {
+  SolverOptions options = seeded(11);
+  options.min_particles = 500;
+  Solver<Coin> solver(Coin{}, options);
+  const auto result = solver.update(0, 1);  // no episode ever peeked
+  EXPECT_EQ(result.status, abt::UpdateStatus::unseen_observation);
+  EXPECT_EQ(result.particles, 500u);
+  EXPECT_EQ(result.added, 500u);
+}
+
+TEST(Update, ReportsDepletionForAnImpossibleObservation) {
+  Solver<abt::testing::BiasedCoin> solver(abt::testing::BiasedCoin{}, seeded(12));
+  solver.improve(Budget::episodes(200));
+  const auto result = solver.update(0, 1);
+  EXPECT_EQ(result.status, abt::UpdateStatus::depleted);
+  EXPECT_EQ(result.particles, 0u);
+  const auto improved = solver.improve(Budget::episodes(10));
+  EXPECT_EQ(improved.status, abt::ImproveStatus::no_particles);
+  EXPECT_EQ(improved.episodes, 0u);
+  EXPECT_FALSE(solver.best_action().has_value());
+}
+
+TEST(Update, FallsBackToTheModelsParticleGeneration) {
+  SolverOptions options = seeded(13);
+  options.min_particles = 300;
+  Solver<abt::testing::GeneratingCoin> solver(abt::testing::GeneratingCoin{}, options);
+  solver.improve(Budget::episodes(200));
+  const auto result = solver.update(0, 1);
+  EXPECT_EQ(result.status, abt::UpdateStatus::unseen_observation);
+  EXPECT_EQ(result.particles, 300u);
+  for (int s : solver.root_particles()) EXPECT_EQ(s, 1);
+}
+
+TEST(Update, MemoryDoesNotGrowStepOverStep) {
+  // Every update keeps the subtree of one observation out of two and frees
+  // the rest, so the tree settles near twice what one step of planning adds.
+  abt::testing::FlipCorridor model;
+  SolverOptions options = seeded(14);
+  options.max_depth = 20;
+  Solver<abt::testing::FlipCorridor> solver(model, options);
+  std::size_t early = 0, late = 0;
+  for (int step = 0; step < 40; ++step) {
+    solver.improve(Budget::episodes(1000));
+    const auto stats = solver.stats();
+    std::size_t& peak = step < 10 ? early : late;
+    peak = std::max(peak, stats.bytes);
+    const auto result = solver.update(*solver.best_action(), step % 2);
+    ASSERT_NE(result.status, abt::UpdateStatus::depleted);
+    EXPECT_LT(solver.stats().history_entries, stats.history_entries);
+  }
+  EXPECT_LE(late, early * 3 / 2);
+}
+
+TEST(Determinism, SameSeedSameTreeAndActions) {
+  auto run = [](std::uint64_t seed) {
+    Solver<Coin> solver(Coin{}, seeded(seed));
+    std::vector<std::size_t> trace;
+    for (int obs : {1, 1, 0}) {
+      solver.improve(Budget::episodes(1500));
+      for (const auto& a : solver.root_actions()) trace.push_back(a.visits);
+      trace.push_back(solver.stats().history_entries);
+      solver.update(0, obs);
+    }
+    return trace;
+  };
+  EXPECT_EQ(run(21), run(21));
+  EXPECT_NE(run(21), run(22));
+}
+
+TEST(Budget, RunsExactlyTheEpisodesAsked) {
+  Solver<Coin> solver(Coin{}, seeded(15));
+  const auto result = solver.improve(Budget::episodes(37));
+  EXPECT_EQ(result.episodes, 37u);
+  EXPECT_EQ(result.status, abt::ImproveStatus::budget_spent);
+  EXPECT_GE(result.model_steps, 37u);
+}
+
+TEST(Budget, StopTokenEndsPlanning) {
+  Solver<Coin> solver(Coin{}, seeded(16));
+  std::stop_source source;
+  source.request_stop();
+  const auto result = solver.improve(Budget::episodes(1000).with_stop(source.get_token()));
+  EXPECT_EQ(result.status, abt::ImproveStatus::stopped);
+  EXPECT_EQ(result.episodes, 0u);
+}
+
+TEST(Budget, TimeBudgetsEnd) {
+  Solver<Coin> solver(Coin{}, seeded(17));
+  EXPECT_EQ(solver.improve(Budget::wall(std::chrono::milliseconds(2))).status,
+            abt::ImproveStatus::budget_spent);
+  EXPECT_EQ(solver.improve(Budget::cpu(std::chrono::milliseconds(2))).status,
+            abt::ImproveStatus::budget_spent);
+}
+
+TEST(Budget, UnboundedBudgetIsRefused) {
+  Solver<Coin> solver(Coin{}, seeded(18));
+  EXPECT_THROW(solver.improve(Budget{}), abt::InvalidArgument);
+}
+
+TEST(Options, InvalidValuesAreRefusedByName) {
+  auto message = [](SolverOptions o) -> std::string {
+    try {
+      Solver<Coin> solver(Coin{}, o);
+    } catch (const abt::InvalidArgument& e) {
+      return e.what();
+    }
+    return "";
+  };
+  SolverOptions o;
+  o.exploration = std::nan("");
+  EXPECT_NE(message(o).find("exploration"), std::string::npos);
+  o = {};
+  o.max_depth = 0;
+  EXPECT_NE(message(o).find("max_depth"), std::string::npos);
+  o = {};
+  o.discount_cutoff = 1.5;
+  EXPECT_NE(message(o).find("discount_cutoff"), std::string::npos);
+  o = {};
+  o.leaf = abt::LeafValuation::heuristic;  // Coin has no heuristic
+  EXPECT_NE(message(o).find("heuristic"), std::string::npos);
+}
+
+TEST(ModelErrors, NanRewardIsReported) {
+  Solver<abt::testing::NanReward> solver(abt::testing::NanReward{}, seeded(19));
+  try {
+    solver.improve(Budget::episodes(1));
+    FAIL() << "no exception";
+  } catch (const abt::ModelError& e) {
+    EXPECT_NE(std::string(e.what()).find("reward"), std::string::npos);
+  }
+}
+
+TEST(Solver, TerminalBeliefOffersNoAction) {
+  Corridor model;
+  model.length = 1;
+  Solver<Corridor> solver(model, seeded(20));
+  solver.improve(Budget::episodes(10));
+  solver.update(0, 0);
+  const auto result = solver.improve(Budget::episodes(10));
+  EXPECT_EQ(result.episodes, 10u);
+  EXPECT_FALSE(solver.best_action().has_value());
+}
+
+}  // namespace

@@ -1,0 +1,105 @@
+#pragma once
+// Small models with hand-computable values, for the solver's unit tests.
+
+#include <array>
+#include <cmath>
+#include <limits>
+#include <span>
+#include <vector>
+
+#include "abt/model.hpp"
+
+namespace abt::testing {
+
+/// A deterministic corridor: the state counts steps taken; action 0 pays
+/// `reward0`, action 1 pays `reward1`; every step observes 0; terminal at
+/// `length` (0 for never). The heuristic is `leaf` for every state.
+struct Corridor {
+  using State = int;
+  using Action = int;
+  using Observation = int;
+
+  double reward0 = 1.0;
+  double reward1 = 0.0;
+  int length = 0;
+  double leaf = 0.0;
+  double gamma = 0.9;
+
+  double discount() const { return gamma; }
+  State sample_initial_state(Rng&) const { return 0; }
+  bool is_terminal(const State& s) const { return length > 0 && s >= length; }
+  std::span<const Action> actions(const State&) const {
+    static constexpr std::array<Action, 2> kActions{0, 1};
+    return kActions;
+  }
+  Step<State, Observation> step(const State& s, const Action& a, Rng&) const {
+    return {s + 1, 0, a == 0 ? reward0 : reward1, length > 0 && s + 1 >= length};
+  }
+  double heuristic_value(const State&) const { return leaf; }
+};
+
+/// One action only, so that every episode walks the same path one step deeper.
+struct SingleActionCorridor : Corridor {
+  std::span<const Action> actions(const State&) const {
+    static constexpr std::array<Action, 1> kActions{0};
+    return kActions;
+  }
+};
+
+/// A hidden coin: state 0 or 1, uniform at the start and never changing.
+/// Action 0 peeks (reward -1, observes the coin correctly with `accuracy`);
+/// actions 1 and 2 guess 0 or 1 (+10 right, -20 wrong) and end the episode.
+struct Coin {
+  using State = int;
+  using Action = int;
+  using Observation = int;  // 0 or 1 after a peek, 2 after a guess
+
+  double accuracy = 0.9;
+
+  double discount() const { return 0.95; }
+  State sample_initial_state(Rng& rng) const { return static_cast<int>(uniform_index(rng, 2)); }
+  bool is_terminal(const State& s) const { return s >= 2; }
+  std::span<const Action> actions(const State&) const {
+    static constexpr std::array<Action, 3> kActions{0, 1, 2};
+    return kActions;
+  }
+  Step<State, Observation> step(const State& s, const Action& a, Rng& rng) const {
+    if (a == 0) return {s, bernoulli(rng, accuracy) ? s : 1 - s, -1.0, false};
+    return {2, 2, (a - 1 == s) ? 10.0 : -20.0, true};
+  }
+  RewardRange reward_range() const { return {-20.0, 10.0}; }
+};
+
+/// A Coin whose peek never shows 1 (so observing 1 is impossible).
+struct BiasedCoin : Coin {
+  Step<State, Observation> step(const State& s, const Action& a, Rng& rng) const {
+    if (a == 0) return {s, 0, -1.0, false};
+    return Coin::step(s, a, rng);
+  }
+};
+
+/// A Coin that can also generate particles for any history, so that no
+/// observation can deplete it.
+struct GeneratingCoin : BiasedCoin {
+  std::vector<State> generate_particles(std::span<const State>, const Action&,
+                                        const Observation& o, std::size_t count, Rng&) const {
+    return std::vector<State>(count, o == 1 ? 1 : 0);
+  }
+};
+
+/// A corridor whose every step observes a fair coin flip, unrelated to the
+/// state: each update keeps only the branch of the flip that was seen.
+struct FlipCorridor : Corridor {
+  Step<State, Observation> step(const State& s, const Action& a, Rng& rng) const {
+    return {s + 1, static_cast<int>(uniform_index(rng, 2)), a == 0 ? reward0 : reward1, false};
+  }
+};
+
+/// A model whose rewards are NaN: the solver must refuse them.
+struct NanReward : Corridor {
+  Step<State, Observation> step(const State& s, const Action&, Rng&) const {
+    return {s + 1, 0, std::numeric_limits<double>::quiet_NaN(), false};
+  }
+};
+
+}  // namespace abt::testing
