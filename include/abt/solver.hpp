@@ -161,27 +161,45 @@ class Solver {
           "stop token)");
     }
     ImproveResult result;
-    if (!at_initial_belief_ && belief_nodes_[kRoot].particles.empty()) {
+    if (!at_initial_belief_ && histories_.empty()) {
       result.status = ImproveStatus::no_particles;
       return result;
     }
     const std::size_t steps_before = model_steps_;
+    const bool timed = budget.wall_time.count() > 0 || budget.cpu_time.count() > 0;
     const auto wall_start = std::chrono::steady_clock::now();
     const std::clock_t cpu_start = std::clock();
     const double cpu_limit = std::chrono::duration<double>(budget.cpu_time).count();
+    // Reading the clocks costs a system call for CPU time, so they are read
+    // every `stride` episodes, the stride adapting to keep reads about 20 to
+    // 100 microseconds apart: a deadline is overshot by well under a
+    // millisecond, and fast models do not pay for the clock.
+    std::size_t stride = 1;
+    std::size_t until_check = 0;
+    double last_check = 0.0;
     for (;;) {
       if (budget.max_episodes > 0 && result.episodes >= budget.max_episodes) break;
       if (budget.stop.stop_requested()) {
         result.status = ImproveStatus::stopped;
         break;
       }
-      if (budget.wall_time.count() > 0 &&
-          std::chrono::steady_clock::now() - wall_start >= budget.wall_time) {
-        break;
-      }
-      if (cpu_limit > 0.0 &&
-          static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC >= cpu_limit) {
-        break;
+      if (timed && until_check-- == 0) {
+        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() -
+                                                          wall_start).count();
+        if (budget.wall_time.count() > 0 &&
+            wall >= std::chrono::duration<double>(budget.wall_time).count()) {
+          break;
+        }
+        double now = wall;
+        if (cpu_limit > 0.0) {
+          now = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
+          if (now >= cpu_limit) break;
+        }
+        const double gap = now - last_check;
+        if (gap < 20e-6 && stride < 1024) stride *= 2;
+        if (gap > 100e-6 && stride > 1) stride /= 2;
+        last_check = now;
+        until_check = stride - 1;
       }
       run_one_episode();
       ++result.episodes;
@@ -224,10 +242,7 @@ class Solver {
     const std::uint32_t child = find_child(action, key);
 
     // The states of the old root, with multiplicity: the prior for rejection.
-    std::vector<State> previous;
-    const BeliefNode& root = belief_nodes_[kRoot];
-    previous.reserve(root.particles.size());
-    for (std::uint32_t e : root.particles) previous.push_back(pool_[entries_[e].state]);
+    std::vector<State> previous = root_particles();
     if (at_initial_belief_) {
       // The initial belief is known exactly: draw fresh samples from it rather
       // than relying on the particles that happened to be stored.
@@ -245,11 +260,11 @@ class Solver {
     }
     at_initial_belief_ = false;
 
-    const std::size_t before = belief_nodes_[kRoot].particles.size();
+    const std::size_t before = histories_.size();
     if (before < options_.min_particles) {
       replenish(previous, action, observation, key, options_.min_particles - before);
     }
-    result.particles = belief_nodes_[kRoot].particles.size();
+    result.particles = histories_.size();
     result.added = result.particles - before;
     if (result.particles == 0) {
       result.status = UpdateStatus::depleted;
@@ -267,19 +282,21 @@ class Solver {
     s.history_entries = entries_.size();
     s.histories = histories_.size();
     s.states = pool_.size();
-    s.root_particles = belief_nodes_[kRoot].particles.size();
+    s.root_particles = histories_.size();
     s.bytes = pool_.bytes() + belief_nodes_.capacity() * sizeof(BeliefNode) +
               action_nodes_.capacity() * sizeof(ActionNode) +
               actions_.capacity() * sizeof(Action) + edges_.capacity() * sizeof(Edge) +
-              entries_.capacity() * sizeof(Entry) + histories_.capacity() * sizeof(std::uint32_t);
-    for (const BeliefNode& b : belief_nodes_) s.bytes += b.particles.capacity() * sizeof(std::uint32_t);
+              entries_.capacity() * sizeof(Entry) +
+              (histories_.capacity() + map_.capacity()) * sizeof(std::uint32_t) +
+              live_states_.capacity() / 8;
     return s;
   }
 
   /// The states of the current root's particles (with multiplicity).
   [[nodiscard]] std::vector<State> root_particles() const {
     std::vector<State> out;
-    for (std::uint32_t e : belief_nodes_[kRoot].particles) out.push_back(pool_[entries_[e].state]);
+    out.reserve(histories_.size());
+    for (std::uint32_t e : histories_) out.push_back(pool_[entries_[e].state]);
     return out;
   }
 
@@ -297,9 +314,14 @@ class Solver {
   static constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
   static constexpr std::uint32_t kRoot = 0;
 
+  /// A belief node's particles are the entries that reach it, linked through
+  /// `Entry::next_in_belief`. The root's particles are also exactly the first
+  /// entries of the histories (every history starts at the root), which is
+  /// the array the solver samples start states from.
   struct BeliefNode {
-    std::vector<std::uint32_t> particles;  ///< entries that reach this belief
-    std::uint32_t first_action = kNone;    ///< block of n_actions action nodes
+    std::uint32_t first_particle = kNone;
+    std::uint32_t particle_count = 0;
+    std::uint32_t first_action = kNone;  ///< block of n_actions action nodes
     std::uint32_t n_actions = 0;
     std::uint32_t n_tried = 0;  ///< action nodes with at least one visit
     std::uint32_t visits = 0;   ///< sum of the action nodes' visits
@@ -319,7 +341,8 @@ class Solver {
   struct Entry {
     std::uint32_t state;
     std::uint32_t belief;
-    std::uint32_t action_node;  ///< kNone on an episode's last entry
+    std::uint32_t action_node;     ///< kNone on an episode's last entry
+    std::uint32_t next_in_belief;  ///< the belief's next particle, or kNone
     double reward;
   };
 
@@ -356,6 +379,8 @@ class Solver {
     std::vector<Edge>().swap(edges_);
     std::vector<Entry>().swap(entries_);
     std::vector<std::uint32_t>().swap(histories_);
+    std::vector<std::uint32_t>().swap(map_);
+    std::vector<bool>().swap(live_states_);
     pool_.reset();
   }
 
@@ -380,8 +405,10 @@ class Solver {
 
   std::uint32_t push_entry(const State& state, std::uint32_t belief) {
     const std::uint32_t e = index(entries_.size());
-    entries_.push_back(Entry{pool_.intern(state), belief, kNone, 0.0});
-    belief_nodes_[belief].particles.push_back(e);
+    BeliefNode& node = belief_nodes_[belief];
+    entries_.push_back(Entry{pool_.intern(state), belief, kNone, node.first_particle, 0.0});
+    node.first_particle = e;
+    ++node.particle_count;
     return e;
   }
 
@@ -554,8 +581,7 @@ class Solver {
   }
 
   State sample_root_state() {
-    const auto& particles = belief_nodes_[kRoot].particles;
-    return pool_[entries_[particles[uniform_index(rng_, particles.size())]].state];
+    return pool_[entries_[histories_[uniform_index(rng_, histories_.size())]].state];
   }
 
   void backup(std::uint32_t first, double leaf) {
@@ -571,78 +597,133 @@ class Solver {
     }
   }
 
-  /// Rebuilds the storage with `child` (a child of the root) as the new root,
-  /// keeping only its subtree and the suffixes of the histories that reach it.
+  /// Makes `child` (a child of the root) the new root, keeping only its
+  /// subtree and the suffixes of the histories that reach it. The storage is
+  /// compacted in place, in the original order: a node's parent is always
+  /// older than the node, so every kept item moves to a lower index, and the
+  /// buffers are reused (fresh pages cost page faults). Capacity is given back
+  /// when the kept part is small.
   void reroot(std::uint32_t child) {
-    std::vector<BeliefNode> beliefs;
-    std::vector<ActionNode> action_nodes;
-    std::vector<Action> actions;
-    std::vector<Edge> edges;
-    std::vector<std::uint32_t> belief_map(belief_nodes_.size(), kNone);
-    std::vector<std::uint32_t> action_map(action_nodes_.size(), kNone);
-
-    // Breadth-first copy of the subtree; new ids follow the order of discovery.
-    std::vector<std::uint32_t> order{child};
-    belief_map[child] = 0;
-    beliefs.emplace_back();
-    for (std::size_t q = 0; q < order.size(); ++q) {
-      const BeliefNode& old = belief_nodes_[order[q]];
-      BeliefNode& fresh = beliefs[q];
-      fresh.n_actions = old.n_actions;
-      fresh.n_tried = old.n_tried;
-      fresh.visits = old.visits;
-      if (old.first_action == kNone) continue;
-      fresh.first_action = index(action_nodes.size());
-      for (std::uint32_t i = 0; i < old.n_actions; ++i) {
-        const std::uint32_t old_an = old.first_action + i;
-        action_map[old_an] = index(action_nodes.size());
-        ActionNode an = action_nodes_[old_an];
-        an.first_edge = kNone;
-        // Copy the edge list, preserving its order.
-        std::uint32_t last = kNone;
-        for (std::uint32_t e = action_nodes_[old_an].first_edge; e != kNone; e = edges_[e].next) {
-          const std::uint32_t c = edges_[e].child;
-          belief_map[c] = index(order.size());
-          order.push_back(c);
-          beliefs.emplace_back();
-          const std::uint32_t copy = index(edges.size());
-          edges.push_back(Edge{edges_[e].key, belief_map[c], kNone});
-          (last == kNone ? an.first_edge : edges[last].next) = copy;
-          last = copy;
+    // Beliefs: mark the subtree in one forward pass (children are younger).
+    map_.assign(belief_nodes_.size(), kNone);
+    map_[child] = 0;
+    std::uint32_t kept = 0;
+    for (std::size_t b = child; b < belief_nodes_.size(); ++b) {
+      if (map_[b] == kNone) continue;
+      map_[b] = kept++;
+      const BeliefNode& node = belief_nodes_[b];
+      for (std::uint32_t i = 0; i < node.n_actions; ++i) {
+        for (std::uint32_t e = action_nodes_[node.first_action + i].first_edge; e != kNone;
+             e = edges_[e].next) {
+          map_[edges_[e].child] = 0;
         }
-        action_nodes.push_back(an);
-        actions.push_back(actions_[old_an]);
-      }
-      // `beliefs` may have grown: `fresh` is not used past this point.
-    }
-
-    // Keep the suffix of every history whose second entry reached `child`.
-    std::vector<Entry> entries;
-    std::vector<std::uint32_t> histories;
-    detail::StatePool<State> pool;
-    for (std::size_t h = 0; h < histories_.size(); ++h) {
-      const std::size_t begin = histories_[h];
-      const std::size_t end = h + 1 < histories_.size() ? histories_[h + 1] : entries_.size();
-      if (end - begin < 2 || entries_[begin + 1].belief != child) continue;
-      histories.push_back(index(entries.size()));
-      for (std::size_t i = begin + 1; i < end; ++i) {
-        const Entry& e = entries_[i];
-        const std::uint32_t nb = belief_map[e.belief];
-        const std::uint32_t id = index(entries.size());
-        entries.push_back(Entry{pool.intern(pool_[e.state]), nb,
-                                e.action_node == kNone ? kNone : action_map[e.action_node],
-                                e.reward});
-        beliefs[nb].particles.push_back(id);
       }
     }
+    const std::size_t n_beliefs = belief_nodes_.size();
+    // Action nodes and edges are renumbered after the beliefs; their maps live
+    // in map_ after the belief map.
+    const std::size_t action_base = n_beliefs;
+    const std::size_t edge_base = action_base + action_nodes_.size();
+    map_.resize(edge_base + edges_.size(), kNone);
+    for (std::size_t b = child; b < n_beliefs; ++b) {
+      if (map_[b] == kNone) continue;
+      const BeliefNode& node = belief_nodes_[b];
+      for (std::uint32_t i = 0; i < node.n_actions; ++i) {
+        const std::uint32_t an = node.first_action + i;
+        map_[action_base + an] = 0;
+        for (std::uint32_t e = action_nodes_[an].first_edge; e != kNone; e = edges_[e].next) {
+          map_[edge_base + e] = 0;
+        }
+      }
+    }
+    std::uint32_t kept_actions = 0;
+    for (std::size_t an = 0; an < action_nodes_.size(); ++an) {
+      std::uint32_t& m = map_[action_base + an];
+      if (m != kNone) m = kept_actions++;
+    }
+    std::uint32_t kept_edges = 0;
+    for (std::size_t e = 0; e < edges_.size(); ++e) {
+      std::uint32_t& m = map_[edge_base + e];
+      if (m != kNone) m = kept_edges++;
+    }
+    auto remap = [&](std::uint32_t id, std::size_t base) {
+      return id == kNone ? kNone : map_[base + id];
+    };
 
-    belief_nodes_ = std::move(beliefs);
-    action_nodes_ = std::move(action_nodes);
-    actions_ = std::move(actions);
-    edges_ = std::move(edges);
-    entries_ = std::move(entries);
-    histories_ = std::move(histories);
-    pool_ = std::move(pool);
+    for (std::size_t an = 0; an < action_nodes_.size(); ++an) {
+      const std::uint32_t to = map_[action_base + an];
+      if (to == kNone) continue;
+      ActionNode node = action_nodes_[an];
+      node.first_edge = remap(node.first_edge, edge_base);
+      action_nodes_[to] = node;
+      if (to != an) actions_[to] = std::move(actions_[an]);
+    }
+    action_nodes_.resize(kept_actions);
+    actions_.erase(actions_.begin() + kept_actions, actions_.end());
+    for (std::size_t e = 0; e < edges_.size(); ++e) {
+      const std::uint32_t to = map_[edge_base + e];
+      if (to == kNone) continue;
+      Edge edge = std::move(edges_[e]);
+      edge.child = map_[edge.child];
+      edge.next = remap(edge.next, edge_base);
+      edges_[to] = std::move(edge);
+    }
+    edges_.erase(edges_.begin() + kept_edges, edges_.end());
+
+    // Entries: exactly those whose belief is kept; a kept entry at the new root
+    // starts a history. The states they use are marked for the pool.
+    live_states_.assign(pool_.size(), false);
+    histories_.clear();
+    std::size_t kept_entries = 0;
+    const std::size_t entry_base = map_.size();
+    map_.resize(entry_base + entries_.size(), kNone);
+    for (std::size_t i = 0; i < entries_.size(); ++i) {
+      if (map_[entries_[i].belief] != kNone) map_[entry_base + i] = index(kept_entries++);
+    }
+    for (std::size_t i = 0; i < entries_.size(); ++i) {
+      const std::uint32_t to = map_[entry_base + i];
+      if (to == kNone) continue;
+      Entry e = entries_[i];
+      e.belief = map_[e.belief];
+      e.action_node = remap(e.action_node, action_base);
+      e.next_in_belief = remap(e.next_in_belief, entry_base);
+      live_states_[e.state] = true;
+      entries_[to] = e;
+      if (e.belief == kRoot) histories_.push_back(to);
+    }
+    entries_.resize(kept_entries);
+
+    for (std::size_t b = child; b < n_beliefs; ++b) {
+      const std::uint32_t to = map_[b];
+      if (to == kNone) continue;
+      BeliefNode node = belief_nodes_[b];
+      node.first_particle = remap(node.first_particle, entry_base);
+      node.first_action = remap(node.first_action, action_base);
+      belief_nodes_[to] = node;
+    }
+    belief_nodes_.resize(kept);
+
+    // The pool is compacted only when most of it is dead: it is the one part
+    // whose compaction costs a rehash.
+    std::size_t live = 0;
+    for (std::size_t id = 0; id < live_states_.size(); ++id) live += live_states_[id];
+    if (live * 2 < pool_.size()) {
+      std::vector<std::uint32_t> state_map;
+      pool_.compact(live_states_, state_map);
+      for (Entry& e : entries_) e.state = state_map[e.state];
+    }
+    shrink_if_sparse(belief_nodes_);
+    shrink_if_sparse(action_nodes_);
+    shrink_if_sparse(actions_);
+    shrink_if_sparse(edges_);
+    shrink_if_sparse(entries_);
+    shrink_if_sparse(histories_);
+  }
+
+  /// Gives memory back when a vector holds less than a quarter of its capacity.
+  template <class T>
+  static void shrink_if_sparse(std::vector<T>& v) {
+    if (v.capacity() > 4096 && v.size() * 4 < v.capacity()) v.shrink_to_fit();
   }
 
   /// Tops the root up with states consistent with (action, observation).
@@ -731,6 +812,8 @@ class Solver {
   std::vector<Entry> entries_;
   std::vector<std::uint32_t> histories_;  ///< first entry of each history
   detail::StatePool<State> pool_;
+  std::vector<std::uint32_t> map_;  ///< reroot's renumbering, kept to reuse its memory
+  std::vector<bool> live_states_;   ///< reroot's marks of the states still used
 };
 
 }  // namespace abt

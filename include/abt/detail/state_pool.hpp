@@ -8,6 +8,9 @@
 /// most one half) rather than a `std::unordered_set`: it makes no allocation per
 /// state and the pool stays movable, since no functor points into it.
 
+#include <algorithm>
+#include <bit>
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -44,6 +47,29 @@ class StatePool {
   void reset() {
     std::vector<State>().swap(states_);
     std::vector<Slot>().swap(slots_);
+  }
+
+  /// Keeps only the states whose `live[id]` is true, in their order, and
+  /// writes each old id's new id into `remap` (kept ids only).
+  void compact(const std::vector<bool>& live, std::vector<Id>& remap) {
+    remap.assign(states_.size(), 0);
+    std::size_t kept = 0;
+    for (std::size_t id = 0; id < states_.size(); ++id) {
+      if (!live[id]) continue;
+      remap[id] = static_cast<Id>(kept);
+      if (kept != id) states_[kept] = std::move(states_[id]);
+      ++kept;
+    }
+    states_.erase(states_.begin() + static_cast<std::ptrdiff_t>(kept), states_.end());
+    std::vector<Slot>().swap(slots_);
+    slots_.assign(std::max<std::size_t>(64, std::bit_ceil(kept * 2 + 2)), Slot{});
+    const std::size_t mask = slots_.size() - 1;
+    for (std::size_t id = 0; id < kept; ++id) {
+      const auto hash = static_cast<std::uint32_t>(std::hash<State>{}(states_[id]));
+      std::size_t i = spread(hash) & mask;
+      while (slots_[i].id_plus_one != 0) i = (i + 1) & mask;
+      slots_[i] = Slot{static_cast<Id>(id + 1), hash};
+    }
   }
 
   /// Bytes held (capacity, not size), for memory statistics.
