@@ -43,8 +43,10 @@ struct StepRecord {
   double reward = 0.0;
   std::size_t episodes = 0;       ///< planning episodes before the action
   std::size_t model_steps = 0;    ///< model steps those episodes simulated
-  double wall_seconds = 0.0;      ///< planning and update, wall clock
-  double cpu_seconds = 0.0;       ///< planning and update, process CPU time
+  double plan_wall_seconds = 0.0;  ///< improve() alone, wall clock
+  double plan_cpu_seconds = 0.0;   ///< improve() alone, process CPU time
+  double wall_seconds = 0.0;       ///< improve() and update(), wall clock
+  double cpu_seconds = 0.0;        ///< improve() and update(), process CPU time
   TreeStats tree;                 ///< the tree after planning, before the update
   UpdateStatus update = UpdateStatus::ok;
 };
@@ -56,6 +58,15 @@ struct EpisodeResult {
   EpisodeEnd end = EpisodeEnd::max_steps;
   std::vector<StepRecord> records;
 };
+
+namespace detail {
+inline double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+inline double cpu_seconds_since(std::clock_t start) {
+  return static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC;
+}
+}  // namespace detail
 
 /// Runs one episode of `model` planned by a fresh `Solver<Model>`. The world
 /// uses `derive_seed(seed, 0)`, the solver `derive_seed(seed, 1)` (overriding
@@ -86,6 +97,8 @@ EpisodeResult run_episode(const Model& model, SolverOptions options, const RunOp
     const ImproveResult planned = solver.improve(run.budget);
     record.episodes = planned.episodes;
     record.model_steps = planned.model_steps;
+    record.plan_wall_seconds = detail::seconds_since(wall_start);
+    record.plan_cpu_seconds = detail::cpu_seconds_since(cpu_start);
     record.tree = solver.stats();
     const auto action = solver.best_action();
     if (!action) {
@@ -94,9 +107,8 @@ EpisodeResult run_episode(const Model& model, SolverOptions options, const RunOp
     }
     auto st = model.step(state, *action, world);
     record.update = solver.update(*action, st.observation).status;
-    record.wall_seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-    record.cpu_seconds = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
+    record.wall_seconds = detail::seconds_since(wall_start);
+    record.cpu_seconds = detail::cpu_seconds_since(cpu_start);
     record.reward = st.reward;
 
     result.discounted_return += weight * st.reward;

@@ -301,7 +301,14 @@ class RockSample {
   }
 
   static std::string cell_text(RockSampleCell cell) {
-    return "(" + std::to_string(cell.row) + ", " + std::to_string(cell.col) + ")";
+    // Built by appending: GCC 12 at -O3 warns falsely (-Wrestrict) on
+    // "(" + std::string.
+    std::string text = "(";
+    text += std::to_string(cell.row);
+    text += ", ";
+    text += std::to_string(cell.col);
+    text += ")";
+    return text;
   }
 
   void validate() const {
