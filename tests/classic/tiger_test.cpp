@@ -140,7 +140,9 @@ TEST(Tiger, OptimalInitialValueMatchesAnIndependentSolution) {
 
 TEST(Tiger, HeuristicIsTheValueWithTheTigerRevealed) {
   const Tiger tiger;
-  const double expected = 10.0 + 0.95 * tiger.optimal_initial_value();
+  // Told the tiger's side at every step, the agent opens the safe door every
+  // time: 10 + 0.95 * 10 + ... = 10 / 0.05.
+  const double expected = 200.0;
   EXPECT_DOUBLE_EQ(tiger.heuristic_value(kLeft), expected);
   EXPECT_DOUBLE_EQ(tiger.heuristic_value(kRight), expected);
   // An upper bound on V*(b0): knowing the state can only help.

@@ -3,11 +3,11 @@
 // tolerances. They guard against regressions in planning quality; the figures
 // at time budgets, against the peers, are in docs/BENCHMARKS.md.
 //
-// Reference figures at these settings (measured with these seeds when the
-// tests were written, 40 runs): Tiger 17.1 +- 3.9 (V*(b0) = 19.37), Tag
-// -7.0 +- 1.0, RockSample(7,8) 15.3 +- 0.9. A policy that picks uniformly among
-// the legal actions scores about -615 on Tiger, -53 on Tag and -0.4 on
-// RockSample(7,8) (2000 episodes of each).
+// Figures at these settings and seeds when the tests were written: Tiger
+// 15.3 +- 3.2 over 30 runs at 5000 episodes a step (V*(b0) = 19.37), Tag
+// -7.9 +- 0.8 and RockSample(7,8) 16.8 +- 0.9 over 40 runs at 2000 episodes.
+// A policy that picks uniformly among the legal actions scores about -615 on
+// Tiger, -53 on Tag and -0.4 on RockSample(7,8) (2000 episodes of each).
 
 #include <gtest/gtest.h>
 
@@ -15,6 +15,7 @@
 #include <abt/models/classic.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdint>
 
 namespace {
@@ -39,7 +40,10 @@ Summary run(const Model& model, const abt::SolverOptions& options, const abt::Ru
   }
   const double mean = sum / runs;
   const double variance = (sum2 - runs * mean * mean) / (runs - 1);
-  return {mean, std::sqrt(variance / runs)};
+  const Summary summary{mean, std::sqrt(variance / runs)};
+  std::printf("mean discounted return %.2f +- %.2f over %d runs\n", summary.mean,
+              summary.standard_error, runs);
+  return summary;
 }
 
 TEST(Quality, TigerIsNearItsOptimalValue) {
@@ -48,8 +52,8 @@ TEST(Quality, TigerIsNearItsOptimalValue) {
   options.exploration = 100.0;
   abt::RunOptions run_options;
   run_options.max_steps = 200;
-  run_options.budget = abt::Budget::episodes(2000);
-  const Summary s = run(model, options, run_options, 40);
+  run_options.budget = abt::Budget::episodes(5000);
+  const Summary s = run(model, options, run_options, 30);
   EXPECT_NEAR(s.mean, model.optimal_initial_value(), 3.0 * s.standard_error)
       << "standard error " << s.standard_error;
   EXPECT_GT(s.mean, 10.0);

@@ -89,6 +89,9 @@ TEST(TigerOracle, GridOracleIsTheTextbookPolicy) {
 }
 
 TEST(TigerOracle, SolverActsOptimallyAlongListeningHistories) {
+  // Enough for the tree to correct the loose heuristic (200, the value with the
+  // tiger revealed for good) at the depth where opening pays.
+  constexpr std::size_t kEpisodes = 50000;
   const GridOracle oracle;
   const Tiger model;
   for (const std::string history : {"", "L", "R", "LL", "RR", "LR", "RL", "LLR", "RRL", "LRL"}) {
@@ -96,11 +99,11 @@ TEST(TigerOracle, SolverActsOptimallyAlongListeningHistories) {
     options.exploration = 100.0;
     options.seed = 17;
     abt::Solver<Tiger> solver(model, options);
-    solver.improve(abt::Budget::episodes(20000));
+    solver.improve(abt::Budget::episodes(kEpisodes));
     for (char c : history) {
       const TigerObservation heard{c == 'L' ? TigerSide::kLeft : TigerSide::kRight};
       ASSERT_NE(solver.update(TigerAction::kListen, heard).status, abt::UpdateStatus::depleted);
-      solver.improve(abt::Budget::episodes(20000));
+      solver.improve(abt::Budget::episodes(kEpisodes));
     }
     const auto expected = oracle.action(belief_after(history));
     ASSERT_TRUE(solver.best_action().has_value());

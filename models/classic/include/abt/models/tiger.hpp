@@ -7,16 +7,17 @@
 /// observation is uniform noise, exactly as the `.pomdp` file says, so the
 /// problem never ends. Discount 0.95.
 ///
-/// Heuristic: the optimal value when the agent is told where the tiger is now,
-/// V*(tiger known) = 10 + 0.95 V*(b0) (open the safe door, then face the
-/// uniform belief again). Tiger is symmetric, so any state heuristic must give
-/// both states the same number; this one is the tightest such number that is
-/// still an upper bound at every belief (V* is convex, so V*(b) never exceeds
-/// the mean of its values at the two certain beliefs). V*(b0) is computed
-/// exactly in the constructor: from b0 the reachable beliefs are the points of
-/// a lattice in log-odds (each listen moves one step), so value iteration over
-/// that chain gives V*(b0) to machine precision. It is exposed as
-/// `optimal_initial_value()`, the figure benchmarks compare against.
+/// Heuristic: the value with the hidden state revealed for good (the fully
+/// observed MDP): open the safe door at every step, 10 / (1 - 0.95) = 200. It
+/// is an upper bound on the value of every belief and uses nothing of the
+/// POMDP's solution; the solver's mean backup corrects it as the tree deepens.
+/// (A tighter symmetric bound, 10 + 0.95 V*(b0), needs the optimal value
+/// itself, which would make a benchmark against V*(b0) circular.)
+///
+/// `optimal_initial_value()` gives V*(b0), the figure benchmarks compare
+/// against. It is computed exactly in the constructor: from b0 the reachable
+/// beliefs are the points of a lattice in log-odds (each listen moves one
+/// step), so value iteration over that chain gives V*(b0) to machine precision.
 
 #include <algorithm>
 #include <array>
@@ -109,10 +110,8 @@ class Tiger {
     return {next, observation, reward, false};
   }
 
-  /// 10 + 0.95 V*(b0) for either state; see the header comment.
-  double heuristic_value(const State&) const {
-    return kTreasureReward + kDiscount * optimal_initial_value_;
-  }
+  /// 10 / (1 - 0.95) for either state; see the header comment.
+  double heuristic_value(const State&) const { return kTreasureReward / (1.0 - kDiscount); }
 
   RewardRange reward_range() const { return {kTigerReward, kTreasureReward}; }
 
