@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Configures, builds and runs abt's whole test suite (slow tests included).
+# Usage: bash scripts/test.sh [extra cmake -D options...]
+#
+# Environment:
+#   ABT_BUILD_DIR   build folder (default build/test)
+#   ABT_BUILD_TYPE  CMAKE_BUILD_TYPE (default RelWithDebInfo)
+#   ABT_JOBS        parallel build and test jobs (default: all cores)
+#   ABT_CMAKE_ARGS  more cmake options, split on spaces
+# Example, a sanitizer build beside the normal one:
+#   ABT_BUILD_DIR=build/asan bash scripts/test.sh -DABT_SANITIZE=ON
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+
+build_dir=${ABT_BUILD_DIR:-build/test}
+build_type=${ABT_BUILD_TYPE:-RelWithDebInfo}
+jobs=${ABT_JOBS:-$(nproc 2>/dev/null || echo 2)}
+read -r -a env_args <<<"${ABT_CMAKE_ARGS:-}"
+
+bash scripts/install-deps.sh
+
+cmake -S . -B "$build_dir" \
+  -DCMAKE_BUILD_TYPE="$build_type" \
+  -DABT_BUILD_TESTS=ON \
+  -DABT_WARNINGS_AS_ERRORS=ON \
+  "${env_args[@]}" "$@"
+cmake --build "$build_dir" --parallel "$jobs"
+ctest --test-dir "$build_dir" --output-on-failure --parallel "$jobs"

@@ -1,0 +1,10 @@
+# abt's test suite, one folder per part of the tree. abt_add_gtest comes from
+# cmake/abtTesting.cmake (GoogleTest from the system).
+
+include("${PROJECT_SOURCE_DIR}/cmake/abtTesting.cmake")
+
+foreach(part IN ITEMS support core solver classic package compile_fail examples)
+  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt")
+    add_subdirectory(${part})
+  endif()
+endforeach()

@@ -1,0 +1,29 @@
+# cmake -DBUILD_DIR=<build tree> -DPREFIX=<prefix> [-DCONFIG=<config>] -P install_tree.cmake
+#
+# Installs a build tree into a fresh prefix, so the find_package consumer sees
+# exactly what `cmake --install` puts there and nothing left from an earlier run.
+
+foreach(var IN ITEMS BUILD_DIR PREFIX)
+  if(NOT DEFINED ${var} OR "${${var}}" STREQUAL "")
+    message(FATAL_ERROR "install_tree.cmake: -D${var}=... is required")
+  endif()
+endforeach()
+
+file(REMOVE_RECURSE "${PREFIX}")
+
+set(command "${CMAKE_COMMAND}" --install "${BUILD_DIR}" --prefix "${PREFIX}")
+if(CONFIG)
+  list(APPEND command --config "${CONFIG}")
+endif()
+execute_process(COMMAND ${command} RESULT_VARIABLE result)
+if(NOT result EQUAL 0)
+  message(FATAL_ERROR "cmake --install failed (${result})")
+endif()
+
+foreach(file IN ITEMS abtConfig.cmake abtConfigVersion.cmake abtCoreTargets.cmake)
+  file(GLOB_RECURSE found "${PREFIX}/*/${file}")
+  if(NOT found)
+    message(FATAL_ERROR "the install has no ${file}")
+  endif()
+endforeach()
+message(STATUS "installed ${BUILD_DIR} into ${PREFIX}")
