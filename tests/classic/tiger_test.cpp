@@ -142,9 +142,9 @@ TEST(Tiger, HeuristicIsTheValueWithTheTigerRevealed) {
   const Tiger tiger;
   // Told the tiger's side at every step, the agent opens the safe door every
   // time: 10 + 0.95 * 10 + ... = 10 / 0.05.
-  const double expected = 200.0;
-  EXPECT_DOUBLE_EQ(tiger.heuristic_value(kLeft), expected);
-  EXPECT_DOUBLE_EQ(tiger.heuristic_value(kRight), expected);
+  const double expected = 200.0;  // up to rounding: 10 / (1 - 0.95) in doubles
+  EXPECT_NEAR(tiger.heuristic_value(kLeft), expected, 1e-9);
+  EXPECT_NEAR(tiger.heuristic_value(kRight), expected, 1e-9);
   // An upper bound on V*(b0): knowing the state can only help.
   EXPECT_GT(expected, tiger.optimal_initial_value());
 }
