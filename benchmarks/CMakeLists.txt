@@ -1,0 +1,59 @@
+# abt-bench, the table-driven benchmark of the classic problems, and abt-micro,
+# the Google Benchmark micro-benchmarks. Dependencies from the system (Debian:
+# libcli11-dev, nlohmann-json3-dev, libbenchmark-dev; scripts/install-deps.sh).
+
+find_package(CLI11 CONFIG REQUIRED)
+find_package(nlohmann_json 3 CONFIG REQUIRED)
+find_package(benchmark CONFIG REQUIRED)
+
+if(NOT TARGET abt::classic)
+  message(FATAL_ERROR "abt: the benchmarks need abt::classic (models/classic/CMakeLists.txt)")
+endif()
+
+# ---- abt_bench_support: the pieces a test can link ---------------------------
+# Statistics, number and table formatting, the command line, the JSON record,
+# the progress bar. No model in it.
+
+add_library(abt_bench_support STATIC
+  abt_bench/format.cpp
+  abt_bench/options.cpp
+  abt_bench/progress.cpp
+  abt_bench/report.cpp
+  abt_bench/stats.cpp
+  abt_bench/version.cpp)
+target_include_directories(abt_bench_support PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(abt_bench_support
+  PUBLIC abt::core nlohmann_json::nlohmann_json
+  PRIVATE CLI11::CLI11 abt_warnings abt_sanitize)
+# Only version.cpp sees the version and build type, so that changing them
+# recompiles one file.
+set_source_files_properties(abt_bench/version.cpp PROPERTIES COMPILE_DEFINITIONS
+  "ABT_BENCH_VERSION=\"${PROJECT_VERSION}\";ABT_BENCH_BUILD_TYPE=\"$<CONFIG>\"")
+
+# ---- abt_bench_problems: the problem table and the benchmark loop -------------
+
+add_library(abt_bench_problems STATIC abt_bench/problems.cpp)
+target_link_libraries(abt_bench_problems
+  PUBLIC abt_bench_support
+  PRIVATE abt::classic abt_warnings abt_sanitize)
+
+# ---- the programs ---------------------------------------------------------------
+
+add_executable(abt-bench abt_bench/main.cpp)
+target_link_libraries(abt-bench PRIVATE abt_bench_problems abt_warnings abt_sanitize)
+
+add_executable(abt-micro micro/micro.cpp)
+target_link_libraries(abt-micro PRIVATE
+  abt_bench_problems abt::classic benchmark::benchmark abt_warnings abt_sanitize)
+
+if(ABT_INSTALL)
+  install(TARGETS abt-bench
+    RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}"
+    COMPONENT abt_benchmarks)
+endif()
+
+# ---- tests ------------------------------------------------------------------------
+
+if(ABT_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

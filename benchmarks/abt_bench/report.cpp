@@ -1,0 +1,296 @@
+#include "abt_bench/report.hpp"
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <ctime>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+#include "abt_bench/format.hpp"
+#include "abt_bench/version.hpp"
+
+#if defined(__unix__) || defined(__APPLE__)
+#include <sys/resource.h>
+#endif
+
+namespace abt::bench {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+double ratio(double numerator, double denominator) {
+  return denominator > 0.0 ? numerator / denominator : kNaN;
+}
+
+std::string utc_now() {
+  const std::time_t now = std::time(nullptr);
+  std::tm parts{};
+#if defined(_WIN32)
+  gmtime_s(&parts, &now);
+#else
+  gmtime_r(&now, &parts);
+#endif
+  char buffer[32];
+  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", &parts);
+  return buffer;
+}
+
+std::string describe_ends(const std::array<std::size_t, 4>& ends) {
+  static constexpr const char* kNames[] = {"terminal", "step limit", "depleted", "no action"};
+  std::string out;
+  for (std::size_t i = 0; i < ends.size(); ++i) {
+    if (ends[i] == 0) continue;
+    out += (out.empty() ? "" : ", ") + format_count(ends[i]) + " " + kNames[i];
+  }
+  return out.empty() ? "none" : out;
+}
+
+}  // namespace
+
+RunFigures figures_of(const EpisodeResult& result, std::size_t run, std::uint64_t seed) {
+  RunFigures f;
+  f.run = run;
+  f.seed = seed;
+  f.discounted_return = result.discounted_return;
+  f.undiscounted_return = result.undiscounted_return;
+  f.steps = result.steps;
+  f.end = result.end;
+  for (const StepRecord& r : result.records) {
+    f.episodes += r.episodes;
+    f.model_steps += r.model_steps;
+    f.plan_cpu_seconds += r.plan_cpu_seconds;
+    f.plan_wall_seconds += r.plan_wall_seconds;
+    f.cpu_seconds += r.cpu_seconds;
+    f.wall_seconds += r.wall_seconds;
+    f.peak_belief_nodes = std::max(f.peak_belief_nodes, r.tree.belief_nodes);
+    f.peak_history_entries = std::max(f.peak_history_entries, r.tree.history_entries);
+    f.peak_tree_bytes = std::max(f.peak_tree_bytes, r.tree.bytes);
+    if (r.update == UpdateStatus::unseen_observation) ++f.unseen_observations;
+    if (r.update == UpdateStatus::replenished) ++f.replenished;
+  }
+  return f;
+}
+
+double seconds_on(const RunFigures& figures, Clock clock) {
+  return clock == Clock::cpu ? figures.plan_cpu_seconds : figures.plan_wall_seconds;
+}
+
+BenchSummary summarize_runs(std::span<const RunFigures> runs, Clock clock) {
+  BenchSummary s;
+  s.runs = runs.size();
+  std::vector<double> discounted, undiscounted, steps;
+  double plan_cpu = 0.0, plan_wall = 0.0, cpu = 0.0, wall = 0.0, counted = 0.0, episodes = 0.0, model_steps = 0.0, total_steps = 0.0;
+  for (const RunFigures& f : runs) {
+    discounted.push_back(f.discounted_return);
+    undiscounted.push_back(f.undiscounted_return);
+    steps.push_back(static_cast<double>(f.steps));
+    plan_cpu += f.plan_cpu_seconds;
+    plan_wall += f.plan_wall_seconds;
+    cpu += f.cpu_seconds;
+    wall += f.wall_seconds;
+    counted += seconds_on(f, clock);
+    episodes += static_cast<double>(f.episodes);
+    model_steps += static_cast<double>(f.model_steps);
+    total_steps += static_cast<double>(f.steps);
+    s.peak_belief_nodes = std::max(s.peak_belief_nodes, f.peak_belief_nodes);
+    s.peak_history_entries = std::max(s.peak_history_entries, f.peak_history_entries);
+    s.peak_tree_bytes = std::max(s.peak_tree_bytes, f.peak_tree_bytes);
+    s.max_rss_bytes = std::max(s.max_rss_bytes, f.max_rss_bytes);
+    ++s.ends.at(static_cast<std::size_t>(f.end));
+    s.unseen_observations += f.unseen_observations;
+    s.replenished += f.replenished;
+  }
+  s.discounted_return = summarize(discounted);
+  s.undiscounted_return = summarize(undiscounted);
+  s.steps = summarize(steps);
+  s.plan_cpu_ms_per_step = 1e3 * ratio(plan_cpu, total_steps);
+  s.plan_wall_ms_per_step = 1e3 * ratio(plan_wall, total_steps);
+  s.cpu_ms_per_step = 1e3 * ratio(cpu, total_steps);
+  s.wall_ms_per_step = 1e3 * ratio(wall, total_steps);
+  s.episodes_per_step = ratio(episodes, total_steps);
+  s.episodes_per_second = ratio(episodes, counted);
+  s.model_steps_per_second = ratio(model_steps, counted);
+  return s;
+}
+
+std::string describe_settings(const Settings& settings) {
+  const SolverOptions& o = settings.solver;
+  return "exploration " + format_number(o.exploration) + ", max depth " + std::to_string(o.max_depth) +
+         (settings.run.horizon_from_start ? " from the initial belief" : " from the current belief") +
+         ", min particles " + format_count(o.min_particles) + ", leaf " +
+         std::string(name_of(o.leaf));
+}
+
+std::string describe_budget(const BenchConfig& config, const Settings& settings) {
+  std::string budget;
+  if (config.episodes) {
+    budget = format_count(*config.episodes) + " episodes per step";
+  } else {
+    budget = format_number(config.time_ms.value_or(0.0)) + " ms of " +
+             (config.clock == Clock::cpu ? "CPU time (std::clock)" : "wall time (steady_clock)") +
+             " per step";
+  }
+  return budget + ", at most " + std::to_string(settings.run.max_steps) + " steps";
+}
+
+std::string render_summary(const ReportHeader& header, const BenchSummary& s) {
+  const bool cpu = header.clock == Clock::cpu;
+  auto times = [cpu](double cpu_ms, double wall_ms) {
+    const std::string c = format_rate(cpu_ms) + " ms CPU";
+    const std::string w = format_rate(wall_ms) + " ms wall";
+    return cpu ? c + " (counted), " + w : w + " (counted), " + c;
+  };
+  const char* per_clock = cpu ? " per CPU second" : " per wall second";
+
+  Table t({{""}, {""}});
+  t.add_row({"problem", header.problem});
+  t.add_row({"settings", header.settings});
+  t.add_row({"budget", header.budget});
+  t.add_row({"runs", format_count(s.runs) + " (seed " + std::to_string(header.seed) +
+                         ", run i uses derive_seed(seed, i))"});
+  t.add_row({"discounted return", format_mean_se(s.discounted_return.mean,
+                                                 s.discounted_return.standard_error, 2) +
+                                      "  (mean ± standard error)"});
+  if (!header.reference.empty()) t.add_row({"reference", header.reference});
+  t.add_row({"undiscounted return", format_fixed(s.undiscounted_return.mean, 2) + "  (mean)"});
+  t.add_row({"steps", format_fixed(s.steps.mean, 2) + "  (mean)"});
+  t.add_row({"planning per step", times(s.plan_cpu_ms_per_step, s.plan_wall_ms_per_step)});
+  t.add_row({"with the update", times(s.cpu_ms_per_step, s.wall_ms_per_step)});
+  t.add_row({"episodes", format_rate(s.episodes_per_second) + per_clock + " of planning, " +
+                             format_rate(s.episodes_per_step) + " per step"});
+  t.add_row({"model steps in solver", format_rate(s.model_steps_per_second) + per_clock +
+                                          " of planning"});
+  t.add_row({"peak tree", format_count(s.peak_belief_nodes) + " belief nodes, " +
+                              format_count(s.peak_history_entries) + " history entries, " +
+                              format_bytes(s.peak_tree_bytes)});
+  t.add_row({"peak resident memory", s.max_rss_bytes > 0 ? format_bytes(s.max_rss_bytes) : "n/a"});
+  t.add_row({"runs ended", describe_ends(s.ends)});
+  if (s.unseen_observations > 0 || s.replenished > 0) {
+    t.add_row({"belief updates", format_count(s.replenished) + " replenished, " +
+                                     format_count(s.unseen_observations) +
+                                     " from an unseen observation"});
+  }
+  return t.render();
+}
+
+std::string render_runs(std::span<const RunFigures> runs, Clock clock) {
+  const std::string ms = clock == Clock::cpu ? "cpu ms/step" : "wall ms/step";
+  Table t({{"run", Align::right},
+           {"seed", Align::right},
+           {"disc. return", Align::right},
+           {"return", Align::right},
+           {"steps", Align::right},
+           {"end"},
+           {ms, Align::right},
+           {"episodes/s", Align::right},
+           {"model steps/s", Align::right},
+           {"peak nodes", Align::right},
+           {"peak entries", Align::right}});
+  for (const RunFigures& f : runs) {
+    const double seconds = seconds_on(f, clock);
+    t.add_row({std::to_string(f.run), std::to_string(f.seed), format_fixed(f.discounted_return, 2),
+               format_fixed(f.undiscounted_return, 2), std::to_string(f.steps),
+               std::string(name_of(f.end)),
+               format_rate(1e3 * ratio(seconds, static_cast<double>(f.steps))),
+               format_rate(ratio(static_cast<double>(f.episodes), seconds)),
+               format_rate(ratio(static_cast<double>(f.model_steps), seconds)),
+               format_count(f.peak_belief_nodes), format_count(f.peak_history_entries)});
+  }
+  return t.render();
+}
+
+nlohmann::json run_record(const BenchConfig& config, const Settings& settings,
+                          const RunFigures& f) {
+  using nlohmann::json;
+  const SolverOptions& o = settings.solver;
+  json options = {
+      {"runs", config.runs},
+      {"base_seed", config.seed},
+      {"episodes", config.episodes ? json(*config.episodes) : json(nullptr)},
+      {"time_ms", config.time_ms ? json(*config.time_ms) : json(nullptr)},
+      {"clock", name_of(config.clock)},
+      {"max_steps", settings.run.max_steps},
+      {"exploration", o.exploration},
+      {"max_depth", o.max_depth},
+      {"horizon_from_start", settings.run.horizon_from_start},
+      {"min_particles", o.min_particles},
+      {"initial_particles", o.initial_particles},
+      {"leaf", name_of(o.leaf)},
+      {"rollout_depth", o.rollout_depth},
+      {"discount_cutoff", o.discount_cutoff},
+      {"replenish_attempts_per_particle", o.replenish_attempts_per_particle},
+  };
+  const double seconds = seconds_on(f, config.clock);
+  const auto steps = static_cast<double>(f.steps);
+  json result = {
+      {"discounted_return", f.discounted_return},
+      {"undiscounted_return", f.undiscounted_return},
+      {"steps", f.steps},
+      {"end", name_of(f.end)},
+      {"episodes", f.episodes},
+      {"model_steps", f.model_steps},
+      {"plan_cpu_seconds", f.plan_cpu_seconds},
+      {"plan_wall_seconds", f.plan_wall_seconds},
+      {"cpu_seconds", f.cpu_seconds},
+      {"wall_seconds", f.wall_seconds},
+      {"cpu_ms_per_step", 1e3 * ratio(f.cpu_seconds, steps)},
+      {"wall_ms_per_step", 1e3 * ratio(f.wall_seconds, steps)},
+      {"episodes_per_second", ratio(static_cast<double>(f.episodes), seconds)},
+      {"model_steps_per_second", ratio(static_cast<double>(f.model_steps), seconds)},
+      {"peak_belief_nodes", f.peak_belief_nodes},
+      {"peak_history_entries", f.peak_history_entries},
+      {"peak_tree_bytes", f.peak_tree_bytes},
+      {"unseen_observations", f.unseen_observations},
+      {"replenished", f.replenished},
+      {"max_rss_bytes", f.max_rss_bytes},
+  };
+  return json{
+      {"abt_version", abt_version()},
+      {"build_type", build_type()},
+      {"compiler", compiler()},
+      {"time", utc_now()},
+      {"problem", config.problem},
+      {"size", config.size ? json::array({config.size->n, config.size->k}) : json(nullptr)},
+      {"run", f.run},
+      {"seed", f.seed},
+      {"options", std::move(options)},
+      {"result", std::move(result)},
+  };
+}
+
+std::ofstream open_for_append(const std::string& path) {
+  errno = 0;
+  std::ofstream out(path, std::ios::out | std::ios::app);
+  if (!out) {
+    const int error = errno;
+    throw UsageError("--json '" + path + "' cannot be opened for appending" +
+                     (error != 0 ? std::string(": ") + std::strerror(error) : std::string()));
+  }
+  return out;
+}
+
+void write_json_line(std::ostream& out, const nlohmann::json& record) {
+  out << record.dump() << '\n';
+  out.flush();
+  if (!out) throw std::runtime_error("writing the JSON record failed");
+}
+
+std::uint64_t peak_rss_bytes() {
+#if defined(__unix__) || defined(__APPLE__)
+  rusage usage{};
+  if (getrusage(RUSAGE_SELF, &usage) != 0) return 0;
+#if defined(__APPLE__)
+  return static_cast<std::uint64_t>(usage.ru_maxrss);  // bytes on macOS
+#else
+  return static_cast<std::uint64_t>(usage.ru_maxrss) * 1024U;  // KiB on Linux and the BSDs
+#endif
+#else
+  return 0;
+#endif
+}
+
+}  // namespace abt::bench

@@ -1,0 +1,115 @@
+#pragma once
+/// The figures of a benchmark: per run (from abt::EpisodeResult), over all runs
+/// (`BenchSummary`), as a printed table and as one JSON line per run.
+///
+/// Times come from abt::StepRecord, which times planning and the belief update
+/// together; "planning time" below means both. Rates divide totals by totals
+/// (all episodes of all steps over all their time), on the clock --clock names.
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <fstream>
+#include <span>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "abt/simulate.hpp"
+#include "abt_bench/options.hpp"
+#include "abt_bench/stats.hpp"
+
+namespace abt::bench {
+
+/// The figures of one run.
+struct RunFigures {
+  std::size_t run = 0;      ///< index i of the run
+  std::uint64_t seed = 0;   ///< derive_seed(base seed, i)
+  double discounted_return = 0.0;
+  double undiscounted_return = 0.0;
+  std::size_t steps = 0;
+  EpisodeEnd end = EpisodeEnd::max_steps;
+  std::uint64_t episodes = 0;     ///< planning episodes, all steps
+  std::uint64_t model_steps = 0;  ///< model steps inside the solver's episodes, all steps
+  double plan_cpu_seconds = 0.0;  ///< planning alone (improve), all steps
+  double plan_wall_seconds = 0.0;
+  double cpu_seconds = 0.0;       ///< planning and update, all steps
+  double wall_seconds = 0.0;
+  std::size_t peak_belief_nodes = 0;     ///< largest tree over the steps
+  std::size_t peak_history_entries = 0;
+  std::size_t peak_tree_bytes = 0;
+  std::size_t unseen_observations = 0;   ///< updates that found no child
+  std::size_t replenished = 0;           ///< updates that added particles
+  std::uint64_t max_rss_bytes = 0;       ///< peak resident memory of the process so far
+};
+
+/// The figures of `result`; `max_rss_bytes` is left for the caller to fill in.
+[[nodiscard]] RunFigures figures_of(const EpisodeResult& result, std::size_t run,
+                                    std::uint64_t seed);
+
+/// Seconds of planning (improve alone) of a run on `clock`.
+[[nodiscard]] double seconds_on(const RunFigures& figures, Clock clock);
+
+/// The figures over all runs.
+struct BenchSummary {
+  std::size_t runs = 0;
+  SampleSummary discounted_return;
+  SampleSummary undiscounted_return;
+  SampleSummary steps;
+  double plan_cpu_ms_per_step = 0.0;  ///< planning CPU time / total steps
+  double plan_wall_ms_per_step = 0.0;
+  double cpu_ms_per_step = 0.0;   ///< planning and update CPU time / total steps
+  double wall_ms_per_step = 0.0;
+  double episodes_per_step = 0.0;
+  double episodes_per_second = 0.0;     ///< on the counted clock
+  double model_steps_per_second = 0.0;  ///< on the counted clock
+  std::size_t peak_belief_nodes = 0;
+  std::size_t peak_history_entries = 0;
+  std::size_t peak_tree_bytes = 0;
+  std::uint64_t max_rss_bytes = 0;
+  std::array<std::size_t, 4> ends{};  ///< runs by EpisodeEnd
+  std::size_t unseen_observations = 0;
+  std::size_t replenished = 0;
+};
+
+[[nodiscard]] BenchSummary summarize_runs(std::span<const RunFigures> runs, Clock clock);
+
+/// The lines of the printed report that describe the setup.
+struct ReportHeader {
+  std::string problem;   ///< e.g. "rocksample(7,8)"
+  std::string settings;  ///< e.g. "exploration 5, max depth 90 from the current belief, ..."
+  std::string budget;    ///< e.g. "100 ms of CPU time per step (std::clock)"
+  std::uint64_t seed = 0;
+  Clock clock = Clock::cpu;
+  std::string reference;  ///< a known value to compare the return with, or empty
+};
+
+/// Describes the solver and run settings in one line.
+[[nodiscard]] std::string describe_settings(const Settings& settings);
+/// Describes the budget per step and the step limit.
+[[nodiscard]] std::string describe_budget(const BenchConfig& config, const Settings& settings);
+
+/// The summary: one aligned "figure  value" line per figure.
+[[nodiscard]] std::string render_summary(const ReportHeader& header, const BenchSummary& summary);
+
+/// One row per run.
+[[nodiscard]] std::string render_runs(std::span<const RunFigures> runs, Clock clock);
+
+/// The JSON record of one run: version, build, seed, every option and setting,
+/// and the run's figures.
+[[nodiscard]] nlohmann::json run_record(const BenchConfig& config, const Settings& settings,
+                                        const RunFigures& figures);
+
+/// Opens `path` for appending (created when missing); throws UsageError naming
+/// the file and the reason when it cannot be written.
+[[nodiscard]] std::ofstream open_for_append(const std::string& path);
+
+/// Writes `record` as one line and flushes, so that a run's line survives an
+/// interrupted benchmark. Throws std::runtime_error when the write fails.
+void write_json_line(std::ostream& out, const nlohmann::json& record);
+
+/// The peak resident set size of this process so far (getrusage ru_maxrss), in
+/// bytes; 0 where the platform does not report it.
+[[nodiscard]] std::uint64_t peak_rss_bytes();
+
+}  // namespace abt::bench

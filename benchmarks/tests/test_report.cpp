@@ -1,0 +1,204 @@
+#include "abt_bench/report.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "abt_bench/format.hpp"
+
+namespace {
+
+using namespace abt::bench;
+
+abt::StepRecord record(std::size_t episodes, std::size_t steps, double cpu, double wall,
+                       std::size_t nodes, std::size_t entries,
+                       abt::UpdateStatus update = abt::UpdateStatus::ok) {
+  abt::StepRecord r;
+  r.episodes = episodes;
+  r.model_steps = steps;
+  // Planning takes nine tenths of each step, the update the rest.
+  r.plan_cpu_seconds = 0.9 * cpu;
+  r.plan_wall_seconds = 0.9 * wall;
+  r.cpu_seconds = cpu;
+  r.wall_seconds = wall;
+  r.tree.belief_nodes = nodes;
+  r.tree.history_entries = entries;
+  r.tree.bytes = entries * 10;
+  r.update = update;
+  return r;
+}
+
+abt::EpisodeResult episode() {
+  abt::EpisodeResult e;
+  e.discounted_return = 4.5;
+  e.undiscounted_return = 6.0;
+  e.steps = 3;
+  e.end = abt::EpisodeEnd::terminal;
+  e.records = {record(100, 400, 0.10, 0.11, 50, 500),
+               record(200, 900, 0.20, 0.22, 80, 700, abt::UpdateStatus::replenished),
+               record(300, 1100, 0.30, 0.33, 60, 900, abt::UpdateStatus::unseen_observation)};
+  return e;
+}
+
+TEST(BenchReport, FiguresOfAnEpisodeSumTheStepsAndKeepThePeaks) {
+  const RunFigures f = figures_of(episode(), 4, 99);
+  EXPECT_EQ(f.run, 4u);
+  EXPECT_EQ(f.seed, 99u);
+  EXPECT_EQ(f.steps, 3u);
+  EXPECT_EQ(f.end, abt::EpisodeEnd::terminal);
+  EXPECT_EQ(f.episodes, 600u);
+  EXPECT_EQ(f.model_steps, 2400u);
+  EXPECT_NEAR(f.cpu_seconds, 0.6, 1e-12);
+  EXPECT_NEAR(f.wall_seconds, 0.66, 1e-12);
+  EXPECT_EQ(f.peak_belief_nodes, 80u);
+  EXPECT_EQ(f.peak_history_entries, 900u);
+  EXPECT_EQ(f.peak_tree_bytes, 9000u);
+  EXPECT_EQ(f.replenished, 1u);
+  EXPECT_EQ(f.unseen_observations, 1u);
+  EXPECT_NEAR(f.plan_cpu_seconds, 0.54, 1e-12);
+  EXPECT_EQ(seconds_on(f, Clock::wall), f.plan_wall_seconds);
+  EXPECT_EQ(seconds_on(f, Clock::cpu), f.plan_cpu_seconds);
+}
+
+TEST(BenchReport, SummaryPoolsTimesAndCountsEnds) {
+  RunFigures a = figures_of(episode(), 0, 1);
+  RunFigures b = a;
+  b.run = 1;
+  b.discounted_return = 6.5;
+  b.end = abt::EpisodeEnd::depleted;
+  b.max_rss_bytes = 1 << 20;
+  const std::vector<RunFigures> runs{a, b};
+
+  const BenchSummary s = summarize_runs(runs, Clock::cpu);
+  EXPECT_EQ(s.runs, 2u);
+  EXPECT_DOUBLE_EQ(s.discounted_return.mean, 5.5);
+  EXPECT_DOUBLE_EQ(s.discounted_return.standard_error, 1.0);  // sd sqrt(2), n 2
+  EXPECT_DOUBLE_EQ(s.undiscounted_return.mean, 6.0);
+  EXPECT_NEAR(s.cpu_ms_per_step, 200.0, 1e-9);   // 1.2 s over 6 steps
+  EXPECT_NEAR(s.wall_ms_per_step, 220.0, 1e-9);
+  EXPECT_NEAR(s.episodes_per_step, 200.0, 1e-9);
+  EXPECT_NEAR(s.plan_cpu_ms_per_step, 180.0, 1e-9);
+  // Rates count planning time only: 1200 episodes over 1.08 CPU seconds.
+  EXPECT_NEAR(s.episodes_per_second, 1200.0 / 1.08, 1e-9);
+  EXPECT_NEAR(s.model_steps_per_second, 4800.0 / 1.08, 1e-9);
+  EXPECT_EQ(s.peak_history_entries, 900u);
+  EXPECT_EQ(s.max_rss_bytes, 1u << 20);
+  EXPECT_EQ(s.ends[static_cast<std::size_t>(abt::EpisodeEnd::terminal)], 1u);
+  EXPECT_EQ(s.ends[static_cast<std::size_t>(abt::EpisodeEnd::depleted)], 1u);
+
+  const BenchSummary wall = summarize_runs(runs, Clock::wall);
+  EXPECT_NEAR(wall.episodes_per_second, 1200.0 / (0.9 * 1.32), 1e-9);
+
+  ReportHeader header;
+  header.problem = "grid(7,8)";
+  header.settings = "exploration 5";
+  header.budget = "100 episodes per step";
+  header.reference = "V = 1";
+  const std::string text = render_summary(header, s);
+  EXPECT_NE(text.find("grid(7,8)"), std::string::npos) << text;
+  EXPECT_NE(text.find("5.50 ± 1.00"), std::string::npos) << text;
+  EXPECT_NE(text.find("200 ms CPU (counted), 220 ms wall"), std::string::npos) << text;
+  EXPECT_NE(text.find("1 terminal, 1 depleted"), std::string::npos) << text;
+  EXPECT_NE(text.find("1.00 MiB"), std::string::npos) << text;
+  EXPECT_NE(text.find("V = 1"), std::string::npos) << text;
+
+  const std::string rows = render_runs(runs, Clock::cpu);
+  EXPECT_NE(rows.find("depleted"), std::string::npos) << rows;
+  EXPECT_NE(rows.find("cpu ms/step"), std::string::npos) << rows;
+}
+
+TEST(BenchReport, SummaryOfZeroStepsHasNoRates) {
+  abt::EpisodeResult e;
+  const std::vector<RunFigures> runs{figures_of(e, 0, 0)};
+  const BenchSummary s = summarize_runs(runs, Clock::cpu);
+  EXPECT_TRUE(std::isnan(s.cpu_ms_per_step));
+  EXPECT_TRUE(std::isnan(s.episodes_per_second));
+  EXPECT_TRUE(std::isnan(s.discounted_return.standard_error));
+}
+
+TEST(BenchReport, JsonRecordHoldsSeedOptionsVersionAndFigures) {
+  BenchConfig config;
+  config.problem = "grid";
+  config.size = Size{7, 8};
+  config.runs = 2;
+  config.episodes = 100;
+  config.seed = 5;
+  ProblemDefaults defaults;
+  const Settings settings = resolve_settings(config, defaults);
+  RunFigures f = figures_of(episode(), 1, 12345678901234567890ULL);
+  f.max_rss_bytes = 4096;
+
+  const nlohmann::json j = run_record(config, settings, f);
+  EXPECT_FALSE(j.at("abt_version").get<std::string>().empty());
+  EXPECT_EQ(j.at("problem"), "grid");
+  EXPECT_EQ(j.at("size"), nlohmann::json::array({7, 8}));
+  EXPECT_EQ(j.at("run"), 1);
+  EXPECT_EQ(j.at("seed").get<std::uint64_t>(), 12345678901234567890ULL);
+  const auto& o = j.at("options");
+  EXPECT_EQ(o.at("base_seed"), 5);
+  EXPECT_EQ(o.at("episodes"), 100);
+  EXPECT_TRUE(o.at("time_ms").is_null());
+  EXPECT_EQ(o.at("clock"), "cpu");
+  EXPECT_EQ(o.at("exploration"), settings.solver.exploration);
+  EXPECT_EQ(o.at("min_particles"), settings.solver.min_particles);
+  EXPECT_EQ(o.at("leaf"), "auto");
+  const auto& r = j.at("result");
+  EXPECT_EQ(r.at("discounted_return"), 4.5);
+  EXPECT_EQ(r.at("end"), "terminal");
+  EXPECT_EQ(r.at("episodes"), 600);
+  EXPECT_EQ(r.at("model_steps"), 2400);
+  EXPECT_NEAR(r.at("episodes_per_second").get<double>(), 600.0 / 0.54, 1e-9);
+  EXPECT_EQ(r.at("peak_history_entries"), 900);
+  EXPECT_EQ(r.at("max_rss_bytes"), 4096);
+
+  std::ostringstream line;
+  write_json_line(line, j);
+  const std::string text = line.str();
+  EXPECT_EQ(text.find('\n'), text.size() - 1);
+  EXPECT_EQ(nlohmann::json::parse(text), j);
+}
+
+TEST(BenchReport, JsonFileIsAppendedTo) {
+  const std::string path = ::testing::TempDir() + "abt_bench_report_test.jsonl";
+  std::remove(path.c_str());
+  {
+    std::ofstream out = open_for_append(path);
+    write_json_line(out, nlohmann::json{{"n", 1}});
+    write_json_line(out, nlohmann::json{{"n", 2}});
+  }
+  {
+    std::ofstream out = open_for_append(path);
+    write_json_line(out, nlohmann::json{{"n", 3}});
+  }
+  std::ifstream in(path);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  ASSERT_EQ(lines.size(), 3u);
+  EXPECT_EQ(nlohmann::json::parse(lines[2]).at("n"), 3);
+  std::remove(path.c_str());
+}
+
+TEST(BenchReport, UnwritableJsonFileIsAUsageError) {
+  try {
+    (void)open_for_append("/nonexistent-abt-dir/out.jsonl");
+    FAIL() << "no exception";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("'/nonexistent-abt-dir/out.jsonl' cannot be opened"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(BenchReport, PeakResidentMemoryIsKnownOnLinux) {
+#if defined(__linux__)
+  EXPECT_GT(peak_rss_bytes(), 1024u);
+#else
+  GTEST_SKIP() << "ru_maxrss is checked on Linux only";
+#endif
+}
+
+}  // namespace
