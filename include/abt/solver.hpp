@@ -38,6 +38,7 @@
 #include <vector>
 
 #include "abt/budget.hpp"
+#include "abt/detail/chunked_vector.hpp"
 #include "abt/detail/state_pool.hpp"
 #include "abt/errors.hpp"
 #include "abt/model.hpp"
@@ -286,7 +287,7 @@ class Solver {
     s.bytes = pool_.bytes() + belief_nodes_.capacity() * sizeof(BeliefNode) +
               action_nodes_.capacity() * sizeof(ActionNode) +
               actions_.capacity() * sizeof(Action) + edges_.capacity() * sizeof(Edge) +
-              entries_.capacity() * sizeof(Entry) +
+              entries_.bytes() +
               (histories_.capacity() + map_.capacity()) * sizeof(std::uint32_t) +
               live_states_.capacity() / 8;
     return s;
@@ -377,7 +378,7 @@ class Solver {
     std::vector<ActionNode>().swap(action_nodes_);
     std::vector<Action>().swap(actions_);
     std::vector<Edge>().swap(edges_);
-    std::vector<Entry>().swap(entries_);
+    entries_.reset();
     std::vector<std::uint32_t>().swap(histories_);
     std::vector<std::uint32_t>().swap(map_);
     std::vector<bool>().swap(live_states_);
@@ -691,7 +692,7 @@ class Solver {
       entries_[to] = e;
       if (e.belief == kRoot) histories_.push_back(to);
     }
-    entries_.resize(kept_entries);
+    entries_.truncate(kept_entries);
 
     for (std::size_t b = child; b < n_beliefs; ++b) {
       const std::uint32_t to = map_[b];
@@ -710,13 +711,12 @@ class Solver {
     if (live * 2 < pool_.size()) {
       std::vector<std::uint32_t> state_map;
       pool_.compact(live_states_, state_map);
-      for (Entry& e : entries_) e.state = state_map[e.state];
+      for (std::size_t i = 0; i < entries_.size(); ++i) entries_[i].state = state_map[entries_[i].state];
     }
     shrink_if_sparse(belief_nodes_);
     shrink_if_sparse(action_nodes_);
     shrink_if_sparse(actions_);
     shrink_if_sparse(edges_);
-    shrink_if_sparse(entries_);
     shrink_if_sparse(histories_);
   }
 
@@ -809,7 +809,7 @@ class Solver {
   std::vector<ActionNode> action_nodes_;
   std::vector<Action> actions_;  ///< the action of each action node
   std::vector<Edge> edges_;
-  std::vector<Entry> entries_;
+  detail::ChunkedVector<Entry> entries_;  ///< in blocks: growth never copies
   std::vector<std::uint32_t> histories_;  ///< first entry of each history
   detail::StatePool<State> pool_;
   std::vector<std::uint32_t> map_;  ///< reroot's renumbering, kept to reuse its memory
