@@ -1,6 +1,7 @@
 # The solver on the classic problems: an oracle test against the exact Tiger
-# policy, and statistical checks of the returns at fixed seeds and budgets.
-abt_add_gtest(NAME abt_solver_oracle_tests
+# policy, determinism across builds, and statistical checks of the returns at
+# fixed seeds and budgets.
+abt_add_gtest(NAME abt_solver_tests
   SOURCES tiger_oracle_test.cpp determinism_test.cpp
   LIBS abt::core abt::classic)
 abt_add_gtest(NAME abt_solver_quality_tests
