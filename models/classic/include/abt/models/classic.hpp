@@ -1,6 +1,6 @@
 #pragma once
 /// The classic benchmark problems, as TAPIR and DESPOT run them: Tiger, Tag
-/// and RockSample (see `reference/CLASSIC_PROBLEMS.md` for their definitions).
+/// and RockSample (see `docs/BENCHMARKS.md` for their definitions).
 
 #include "abt/models/rocksample.hpp"
 #include "abt/models/tag.hpp"

@@ -1,7 +1,7 @@
 #pragma once
 /// RockSample(n, k) (Smith & Simmons, UAI 2004), exactly as TAPIR runs it
 /// (`rdl-algorithm/tapir`, `src/problems/rocksample`; see
-/// `reference/CLASSIC_PROBLEMS.md`). A rover on an n x n grid knows where k
+/// `docs/BENCHMARKS.md`). A rover on an n x n grid knows where k
 /// rocks are but not which are good (each good with probability 0.5). Moves
 /// are deterministic and free; entering the exit column n (east of the grid)
 /// pays +10 and ends the episode. SAMPLE on a rock pays +10 if it is good, -10

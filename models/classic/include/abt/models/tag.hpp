@@ -1,7 +1,7 @@
 #pragma once
 /// Tag (Pineau, Gordon & Thrun 2003), exactly as TAPIR runs it
 /// (`rdl-algorithm/tapir`, `src/problems/tag`; see
-/// `reference/CLASSIC_PROBLEMS.md`). A robot chases an opponent on a 5 x 10
+/// `docs/BENCHMARKS.md`). A robot chases an opponent on a 5 x 10
 /// map whose rows 0-2 are walls except columns 5-7 (29 free cells). Both start
 /// uniformly and independently on the free cells; the robot does not know its
 /// own cell at first. N, E, S, W cost 1 (also into a wall, where the robot
