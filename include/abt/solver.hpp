@@ -147,7 +147,7 @@ class Solver {
   /// Forgets everything and starts again from the initial belief.
   void reset() {
     clear_storage();
-    belief_nodes_.emplace_back();
+    belief_nodes_.push_back(BeliefNode{});
     at_initial_belief_ = true;
     for (std::size_t i = 0; i < options_.initial_particles; ++i) {
       add_particle(model_.sample_initial_state(rng_));
@@ -254,7 +254,7 @@ class Solver {
     UpdateResult result;
     if (child == kNone) {
       clear_storage();
-      belief_nodes_.emplace_back();
+      belief_nodes_.push_back(BeliefNode{});
       result.status = UpdateStatus::unseen_observation;
     } else {
       reroot(child);
@@ -284,9 +284,8 @@ class Solver {
     s.histories = histories_.size();
     s.states = pool_.size();
     s.root_particles = histories_.size();
-    s.bytes = pool_.bytes() + belief_nodes_.capacity() * sizeof(BeliefNode) +
-              action_nodes_.capacity() * sizeof(ActionNode) +
-              actions_.capacity() * sizeof(Action) + edges_.capacity() * sizeof(Edge) +
+    s.bytes = pool_.bytes() + belief_nodes_.bytes() + action_nodes_.bytes() + actions_.bytes() +
+              edges_.bytes() +
               entries_.bytes() +
               (histories_.capacity() + map_.capacity()) * sizeof(std::uint32_t) +
               live_states_.capacity() / 8;
@@ -374,10 +373,10 @@ class Solver {
   }
 
   void clear_storage() {
-    std::vector<BeliefNode>().swap(belief_nodes_);
-    std::vector<ActionNode>().swap(action_nodes_);
-    std::vector<Action>().swap(actions_);
-    std::vector<Edge>().swap(edges_);
+    belief_nodes_.reset();
+    action_nodes_.reset();
+    actions_.reset();
+    edges_.reset();
     entries_.reset();
     std::vector<std::uint32_t>().swap(histories_);
     std::vector<std::uint32_t>().swap(map_);
@@ -456,7 +455,7 @@ class Solver {
     const std::uint32_t first = index(action_nodes_.size());
     for (const auto& a : legal) {
       actions_.push_back(static_cast<Action>(a));
-      action_nodes_.emplace_back();
+      action_nodes_.push_back(ActionNode{});
     }
     belief_nodes_[b].first_action = first;
     belief_nodes_[b].n_actions = index(n);
@@ -565,7 +564,7 @@ class Solver {
       const bool is_new = child == kNone;
       if (is_new) {
         child = index(belief_nodes_.size());
-        belief_nodes_.emplace_back();
+        belief_nodes_.push_back(BeliefNode{});
         edges_.push_back(Edge{key, child, action_nodes_[an].first_edge});
         action_nodes_[an].first_edge = index(edges_.size() - 1);
       }
@@ -659,8 +658,8 @@ class Solver {
       action_nodes_[to] = node;
       if (to != an) actions_[to] = std::move(actions_[an]);
     }
-    action_nodes_.resize(kept_actions);
-    actions_.erase(actions_.begin() + kept_actions, actions_.end());
+    action_nodes_.truncate(kept_actions);
+    actions_.truncate(kept_actions);
     for (std::size_t e = 0; e < edges_.size(); ++e) {
       const std::uint32_t to = map_[edge_base + e];
       if (to == kNone) continue;
@@ -669,7 +668,7 @@ class Solver {
       edge.next = remap(edge.next, edge_base);
       edges_[to] = std::move(edge);
     }
-    edges_.erase(edges_.begin() + kept_edges, edges_.end());
+    edges_.truncate(kept_edges);
 
     // Entries: exactly those whose belief is kept; a kept entry at the new root
     // starts a history. The states they use are marked for the pool.
@@ -702,7 +701,7 @@ class Solver {
       node.first_action = remap(node.first_action, action_base);
       belief_nodes_[to] = node;
     }
-    belief_nodes_.resize(kept);
+    belief_nodes_.truncate(kept);
 
     // The pool is compacted only when most of it is dead: it is the one part
     // whose compaction costs a rehash.
@@ -713,18 +712,11 @@ class Solver {
       pool_.compact(live_states_, state_map);
       for (std::size_t i = 0; i < entries_.size(); ++i) entries_[i].state = state_map[entries_[i].state];
     }
-    shrink_if_sparse(belief_nodes_);
-    shrink_if_sparse(action_nodes_);
-    shrink_if_sparse(actions_);
-    shrink_if_sparse(edges_);
-    shrink_if_sparse(histories_);
+    if (histories_.capacity() > 4096 && histories_.size() * 4 < histories_.capacity()) {
+      histories_.shrink_to_fit();
+    }
   }
 
-  /// Gives memory back when a vector holds less than a quarter of its capacity.
-  template <class T>
-  static void shrink_if_sparse(std::vector<T>& v) {
-    if (v.capacity() > 4096 && v.size() * 4 < v.capacity()) v.shrink_to_fit();
-  }
 
   /// Tops the root up with states consistent with (action, observation).
   void replenish(const std::vector<State>& previous, const Action& action,
@@ -805,11 +797,12 @@ class Solver {
   bool at_initial_belief_ = true;
   std::size_t model_steps_ = 0;
 
-  std::vector<BeliefNode> belief_nodes_;
-  std::vector<ActionNode> action_nodes_;
-  std::vector<Action> actions_;  ///< the action of each action node
-  std::vector<Edge> edges_;
-  detail::ChunkedVector<Entry> entries_;  ///< in blocks: growth never copies
+  // The tree and the histories, in blocks: growth never copies them.
+  detail::ChunkedVector<BeliefNode> belief_nodes_;
+  detail::ChunkedVector<ActionNode> action_nodes_;
+  detail::ChunkedVector<Action> actions_;  ///< the action of each action node
+  detail::ChunkedVector<Edge> edges_;
+  detail::ChunkedVector<Entry> entries_;
   std::vector<std::uint32_t> histories_;  ///< first entry of each history
   detail::StatePool<State> pool_;
   std::vector<std::uint32_t> map_;  ///< reroot's renumbering, kept to reuse its memory

@@ -6,7 +6,11 @@
 /// whole array while the old and new buffers are both alive: one episode then
 /// pays tens of milliseconds, and the process's peak memory reaches three
 /// times the array. Here growth adds one block and never moves an element.
-/// Indexing costs a shift and a mask more than a vector.
+/// Indexing costs a shift and a mask more than a vector. Blocks of 4096
+/// elements stay under the C library's threshold for mapping memory directly
+/// (128 KiB for glibc) for elements up to 32 bytes, so a freed block is reused
+/// by the next solver instead of being returned to the system and faulted in
+/// again page by page.
 
 #include <cstddef>
 #include <memory>
@@ -14,7 +18,7 @@
 
 namespace abt::detail {
 
-template <class T, std::size_t BlockBits = 15>
+template <class T, std::size_t BlockBits = 12>
 class ChunkedVector {
   static constexpr std::size_t kBlock = std::size_t{1} << BlockBits;
   static constexpr std::size_t kMask = kBlock - 1;
