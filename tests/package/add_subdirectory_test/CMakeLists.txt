@@ -31,7 +31,7 @@ if(TARGET abt-bench)
   message(FATAL_ERROR "abt-bench was added although benchmarks are off")
 endif()
 
-add_executable(consumer main.cpp)
+add_executable(consumer "${ABT_PACKAGE_COMMON}/consumer_main.cpp")
 target_include_directories(consumer PRIVATE "${ABT_PACKAGE_COMMON}")
 target_link_libraries(consumer PRIVATE ${_targets})
 if(ABT_EXPECT_CLASSIC)

@@ -40,7 +40,7 @@ if(abt_FOUND)
   message(FATAL_ERROR "find_package(abt COMPONENTS no_such_component) succeeded")
 endif()
 
-add_executable(consumer main.cpp)
+add_executable(consumer "${ABT_PACKAGE_COMMON}/consumer_main.cpp")
 target_include_directories(consumer PRIVATE "${ABT_PACKAGE_COMMON}")
 target_link_libraries(consumer PRIVATE abt::core)
 if(ABT_EXPECT_CLASSIC)
