@@ -71,6 +71,7 @@ RunFigures figures_of(const EpisodeResult& result, std::size_t run, std::uint64_
     f.peak_tree_bytes = std::max(f.peak_tree_bytes, r.tree.bytes);
     if (r.update == UpdateStatus::unseen_observation) ++f.unseen_observations;
     if (r.update == UpdateStatus::replenished) ++f.replenished;
+    if (r.update == UpdateStatus::short_of_particles) ++f.short_of_particles;
   }
   return f;
 }
@@ -103,6 +104,7 @@ BenchSummary summarize_runs(std::span<const RunFigures> runs, Clock clock) {
     ++s.ends.at(static_cast<std::size_t>(f.end));
     s.unseen_observations += f.unseen_observations;
     s.replenished += f.replenished;
+    s.short_of_particles += f.short_of_particles;
   }
   s.discounted_return = summarize(discounted);
   s.undiscounted_return = summarize(undiscounted);
@@ -169,8 +171,10 @@ std::string render_summary(const ReportHeader& header, const BenchSummary& s) {
                               format_bytes(s.peak_tree_bytes)});
   t.add_row({"peak resident memory", s.max_rss_bytes > 0 ? format_bytes(s.max_rss_bytes) : "n/a"});
   t.add_row({"runs ended", describe_ends(s.ends)});
-  if (s.unseen_observations > 0 || s.replenished > 0) {
+  if (s.unseen_observations > 0 || s.replenished > 0 || s.short_of_particles > 0) {
     t.add_row({"belief updates", format_count(s.replenished) + " replenished, " +
+                                     format_count(s.short_of_particles) +
+                                     " short of particles, " +
                                      format_count(s.unseen_observations) +
                                      " from an unseen observation"});
   }
@@ -246,6 +250,7 @@ nlohmann::json run_record(const BenchConfig& config, const Settings& settings,
       {"peak_tree_bytes", f.peak_tree_bytes},
       {"unseen_observations", f.unseen_observations},
       {"replenished", f.replenished},
+      {"short_of_particles", f.short_of_particles},
       {"max_rss_bytes", f.max_rss_bytes},
   };
   return json{

@@ -40,6 +40,7 @@ struct RunFigures {
   std::size_t peak_tree_bytes = 0;
   std::size_t unseen_observations = 0;   ///< updates that found no child
   std::size_t replenished = 0;           ///< updates that added particles
+  std::size_t short_of_particles = 0;    ///< updates that ended below min_particles
   std::uint64_t max_rss_bytes = 0;       ///< peak resident memory of the process so far
 };
 
@@ -70,6 +71,7 @@ struct BenchSummary {
   std::array<std::size_t, 4> ends{};  ///< runs by EpisodeEnd
   std::size_t unseen_observations = 0;
   std::size_t replenished = 0;
+  std::size_t short_of_particles = 0;
 };
 
 [[nodiscard]] BenchSummary summarize_runs(std::span<const RunFigures> runs, Clock clock);

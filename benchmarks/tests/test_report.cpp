@@ -64,6 +64,16 @@ TEST(BenchReport, FiguresOfAnEpisodeSumTheStepsAndKeepThePeaks) {
   EXPECT_EQ(seconds_on(f, Clock::cpu), f.plan_cpu_seconds);
 }
 
+TEST(BenchReport, CountsUpdatesLeftShortOfParticles) {
+  abt::EpisodeResult e = episode();
+  e.records.push_back(record(10, 20, 0.01, 0.01, 5, 50, abt::UpdateStatus::short_of_particles));
+  const RunFigures f = figures_of(e, 0, 1);
+  EXPECT_EQ(f.short_of_particles, 1u);
+  EXPECT_EQ(f.replenished, 1u);
+  const std::vector<RunFigures> runs{f, f};
+  EXPECT_EQ(summarize_runs(runs, Clock::cpu).short_of_particles, 2u);
+}
+
 TEST(BenchReport, SummaryPoolsTimesAndCountsEnds) {
   RunFigures a = figures_of(episode(), 0, 1);
   RunFigures b = a;

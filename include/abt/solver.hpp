@@ -86,8 +86,10 @@ struct ImproveResult {
 
 enum class UpdateStatus {
   ok,                  ///< the child existed with at least min_particles particles
-  replenished,         ///< the child existed; particles were added to it
+  replenished,         ///< the child existed; particles were added up to min_particles
+  short_of_particles,  ///< the child existed; even with additions it holds fewer than min_particles
   unseen_observation,  ///< no episode had seen this observation; a new belief was sampled
+                       ///< (`UpdateResult::particles` says how many)
   depleted,            ///< no state consistent with the observation was found
 };
 
@@ -269,6 +271,8 @@ class Solver {
     result.added = result.particles - before;
     if (result.particles == 0) {
       result.status = UpdateStatus::depleted;
+    } else if (child != kNone && result.particles < options_.min_particles) {
+      result.status = UpdateStatus::short_of_particles;
     } else if (child != kNone && result.added > 0) {
       result.status = UpdateStatus::replenished;
     }
@@ -303,6 +307,9 @@ class Solver {
   /// Changes the depth limit (counted from the current root), for example to
   /// plan to a horizon fixed from the initial belief.
   void set_max_depth(std::size_t depth) {
+    if (depth == 0) {
+      detail::raise<InvalidArgument>("abt::Solver::set_max_depth: depth 0; it must be at least 1");
+    }
     options_.max_depth = depth;
     depth_limit_ = effective_depth_limit();
   }
@@ -487,7 +494,7 @@ class Solver {
   }
 
   double leaf_value(const State& s, std::size_t depth) {
-    if (depth >= depth_limit_) return 0.0;
+    if (depth >= depth_limit_ || model_.is_terminal(s)) return 0.0;
     if constexpr (HasHeuristic<Model>) {
       if (options_.leaf != LeafValuation::rollout) {
         const double h = static_cast<double>(model_.heuristic_value(s));
@@ -723,7 +730,10 @@ class Solver {
                  const Observation& observation, const Key& key, std::size_t wanted) {
     std::size_t added = 0;
     if (!previous.empty()) {
-      const std::size_t attempts = wanted * options_.replenish_attempts_per_particle;
+      const std::size_t per = options_.replenish_attempts_per_particle;
+      const std::size_t attempts = per > std::numeric_limits<std::size_t>::max() / wanted
+                                       ? std::numeric_limits<std::size_t>::max()
+                                       : wanted * per;
       for (std::size_t i = 0; i < attempts && added < wanted; ++i) {
         const State& s = previous[uniform_index(rng_, previous.size())];
         if (model_.is_terminal(s)) continue;

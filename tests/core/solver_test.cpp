@@ -194,6 +194,21 @@ TEST(Update, FallsBackToTheModelsParticleGeneration) {
   for (int s : solver.root_particles()) EXPECT_EQ(s, 1);
 }
 
+TEST(Update, ReportsABeliefItCouldNotFillUp) {
+  // One rejection attempt per missing particle, for an observation seen one
+  // time in twenty: the child exists but stays below min_particles.
+  SolverOptions options = seeded(23);
+  options.exploration = 30.0;  // the reward span: peeks are tried often
+  options.min_particles = 400;
+  options.replenish_attempts_per_particle = 1;
+  Solver<abt::testing::RareCoin> solver(abt::testing::RareCoin{}, options);
+  solver.improve(Budget::episodes(3000));
+  const auto result = solver.update(0, 1);
+  EXPECT_EQ(result.status, abt::UpdateStatus::short_of_particles);
+  EXPECT_GT(result.particles, 0u);
+  EXPECT_LT(result.particles, 400u);
+}
+
 TEST(Update, MemoryDoesNotGrowStepOverStep) {
   // Every update keeps the subtree of one observation out of two and frees
   // the rest, so the tree settles near twice what one step of planning adds.
@@ -281,6 +296,11 @@ TEST(Options, InvalidValuesAreRefusedByName) {
   o = {};
   o.leaf = abt::LeafValuation::heuristic;  // Coin has no heuristic
   EXPECT_NE(message(o).find("heuristic"), std::string::npos);
+}
+
+TEST(Options, DepthZeroIsRefusedLaterToo) {
+  Solver<Coin> solver(Coin{}, seeded(24));
+  EXPECT_THROW(solver.set_max_depth(0), abt::InvalidArgument);
 }
 
 TEST(ModelErrors, NanRewardIsReported) {

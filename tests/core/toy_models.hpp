@@ -95,6 +95,15 @@ struct FlipCorridor : Corridor {
   }
 };
 
+/// A Coin whose peek shows 1 only once in twenty, so that few episodes
+/// reach that belief and rejection sampling rarely finds more.
+struct RareCoin : Coin {
+  Step<State, Observation> step(const State& s, const Action& a, Rng& rng) const {
+    if (a == 0) return {s, bernoulli(rng, 0.05) ? 1 : 0, -1.0, false};
+    return Coin::step(s, a, rng);
+  }
+};
+
 /// A model whose rewards are NaN: the solver must refuse them.
 struct NanReward : Corridor {
   Step<State, Observation> step(const State& s, const Action&, Rng&) const {
