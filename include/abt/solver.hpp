@@ -239,7 +239,10 @@ class Solver {
   }
 
   /// Moves the root to the belief reached by taking `action` and receiving
-  /// `observation`, prunes the rest, and replenishes the particles.
+  /// `observation`, prunes the rest, and replenishes the particles. If the
+  /// model throws while particles are replenished, the exception propagates
+  /// and the solver stays re-rooted with the particles added so far: its state
+  /// is consistent, and improve() or another update() may follow.
   UpdateResult update(const Action& action, const Observation& observation) {
     const Key key = key_of(observation);
     const std::uint32_t child = find_child(action, key);
