@@ -454,14 +454,22 @@ class Solver {
     return kNone;
   }
 
-  /// Gives belief `b` its action nodes, from the legal actions of `s`.
-  void expand(std::uint32_t b, const State& s) {
-    auto&& legal = model_.actions(s);
+  /// How many legal actions `legal` (the model's actions(s) for a state
+  /// that is not terminal) holds; none breaks the model's contract.
+  template <class Range>
+  static std::size_t legal_count(const Range& legal) {
     const auto n = std::ranges::size(legal);
     if (n == 0) {
       detail::raise<ModelError>("abt::Solver: the model's actions() returned no action for a "
                                 "non-terminal state");
     }
+    return static_cast<std::size_t>(n);
+  }
+
+  /// Gives belief `b` its action nodes, from the legal actions of `s`.
+  void expand(std::uint32_t b, const State& s) {
+    auto&& legal = model_.actions(s);
+    const std::size_t n = legal_count(legal);
     const std::uint32_t first = index(action_nodes_.size());
     for (const auto& a : legal) {
       actions_.push_back(static_cast<Action>(a));
@@ -534,12 +542,7 @@ class Solver {
       return model_.rollout_action(s, rng_);
     } else {
       auto&& legal = model_.actions(s);
-      const auto n = std::ranges::size(legal);
-      if (n == 0) {
-        detail::raise<ModelError>("abt::Solver: the model's actions() returned no action for a "
-                                  "non-terminal state");
-      }
-      return static_cast<Action>(legal[uniform_index(rng_, n)]);
+      return static_cast<Action>(legal[uniform_index(rng_, legal_count(legal))]);
     }
   }
 
