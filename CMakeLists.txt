@@ -77,6 +77,13 @@ if(EXISTS "${PROJECT_SOURCE_DIR}/models/classic/CMakeLists.txt")
   add_subdirectory(models/classic)
 endif()
 
+# abt::sar needs Eigen, OctoMap, GeographicLib, yaml-cpp and nlohmann-json
+# (scripts/install-deps.sh installs them); ABT_BUILD_SAR=OFF leaves it out.
+option(ABT_BUILD_SAR "Build abt::sar, the UAV victim-search plugin" ON)
+if(ABT_BUILD_SAR AND EXISTS "${PROJECT_SOURCE_DIR}/models/sar/CMakeLists.txt")
+  add_subdirectory(models/sar)
+endif()
+
 if(ABT_BUILD_BENCHMARKS AND EXISTS "${PROJECT_SOURCE_DIR}/benchmarks/CMakeLists.txt")
   add_subdirectory(benchmarks)
 endif()

@@ -16,6 +16,12 @@ packages=(
   libbenchmark-dev
   libcli11-dev
   nlohmann-json3-dev
+  # abt::sar (models/sar) and its tests
+  libeigen3-dev
+  liboctomap-dev
+  libgeographiclib-dev
+  libyaml-cpp-dev
+  libboost-dev
 )
 
 if [[ "${ABT_SKIP_DEPS:-0}" == 1 ]]; then

@@ -8,3 +8,7 @@ foreach(part IN ITEMS support core solver classic package compile_fail examples)
     add_subdirectory(${part})
   endif()
 endforeach()
+
+if(TARGET abt::sar)
+  add_subdirectory(sar)
+endif()
