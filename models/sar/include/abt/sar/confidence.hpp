@@ -1,0 +1,90 @@
+#pragma once
+/// Detection confidence: what the detector measures (the paper's Eq.
+/// det-conf) and what the planner's model predicts (Eq. zeta).
+///
+/// Eq. zeta as printed, o = (1 - zeta_min)(d - z_min + zeta_min)/(z_max - z_min),
+/// grows with the UAV-victim distance d, while the paper's text, its data
+/// (RGB: 19.51 % at 16 m rising to 90.0 % at 10 m; thermal: 31.75 % to
+/// 83.33 %) and its reward (which pays for descending to confirm) all say that
+/// confidence grows as the UAV gets closer. Both readings are here; the
+/// default is the decreasing one,
+///     o = zeta_min + (1 - zeta_min)(z_max - d)/(z_max - z_min),
+/// clamped to [zeta_min, 1]: zeta_min at z_max, 1 at z_min. See docs/SAR.md.
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <string>
+#include <string_view>
+
+#include "abt/errors.hpp"
+
+namespace abt::sar {
+
+enum class ConfidenceReading {
+  decreasing,  ///< falls with distance (the default; matches the text and data)
+  literal,     ///< Eq. zeta exactly as printed (grows with distance)
+};
+
+/// Parses "decreasing" or "literal"; throws abt::InvalidArgument naming
+/// `where` and the value otherwise.
+[[nodiscard]] inline ConfidenceReading parse_confidence_reading(std::string_view text,
+                                                                std::string_view where) {
+  if (text == "decreasing") return ConfidenceReading::decreasing;
+  if (text == "literal") return ConfidenceReading::literal;
+  detail::raise<InvalidArgument>(std::string(where) + ": unknown confidence reading '" +
+                                 std::string(text) + "' (known: decreasing, literal)");
+}
+
+[[nodiscard]] constexpr std::string_view to_string(ConfidenceReading reading) {
+  return reading == ConfidenceReading::literal ? "literal" : "decreasing";
+}
+
+/// The modelled confidence of Eq. zeta.
+struct ConfidenceModel {
+  double zeta_min = 0.10;  ///< minimum accepted detection confidence
+  double z_min = 5.25;     ///< minimum flying altitude (m)
+  double z_max = 16.0;     ///< maximum flying altitude (m)
+  ConfidenceReading reading = ConfidenceReading::decreasing;
+
+  /// The predicted confidence at UAV-victim Manhattan distance `distance`
+  /// (m), in [0, 1]. The literal reading is clamped to [0, 1] too (it exceeds
+  /// 1 beyond about 17 m).
+  [[nodiscard]] double operator()(double distance) const {
+    const double span = z_max - z_min;
+    if (reading == ConfidenceReading::literal) {
+      return std::clamp((1.0 - zeta_min) * (distance - z_min + zeta_min) / span, 0.0, 1.0);
+    }
+    return std::clamp(zeta_min + (1.0 - zeta_min) * (z_max - distance) / span, zeta_min, 1.0);
+  }
+
+  /// Throws abt::InvalidArgument naming the field (after `where`) unless
+  /// zeta_min is in [0, 1) and 0 <= z_min < z_max, all finite.
+  void validate(std::string_view where = "confidence") const {
+    const std::string at(where);
+    if (!(std::isfinite(zeta_min) && zeta_min >= 0.0 && zeta_min < 1.0)) {
+      detail::raise<InvalidArgument>(at + ".zeta_min: must be in [0, 1), got " +
+                                     std::to_string(zeta_min));
+    }
+    if (!(std::isfinite(z_min) && std::isfinite(z_max) && z_min >= 0.0 && z_min < z_max)) {
+      detail::raise<InvalidArgument>(at + ": needs 0 <= z_min < z_max, got z_min " +
+                                     std::to_string(z_min) + ", z_max " + std::to_string(z_max));
+    }
+  }
+};
+
+/// Eq. det-conf: the share of the `frames` processed between two observation
+/// calls that held a positive detection. Throws abt::InvalidArgument when
+/// `frames` is 0 or `positives` > `frames`.
+[[nodiscard]] inline double measured_confidence(std::size_t positives, std::size_t frames) {
+  if (frames == 0) {
+    detail::raise<InvalidArgument>("measured_confidence: no frames were processed");
+  }
+  if (positives > frames) {
+    detail::raise<InvalidArgument>("measured_confidence: " + std::to_string(positives) +
+                                   " positive frames out of " + std::to_string(frames));
+  }
+  return static_cast<double>(positives) / static_cast<double>(frames);
+}
+
+}  // namespace abt::sar

@@ -1,0 +1,20 @@
+# abt::sar: a test file per part (with the paper's numbers), the scenario
+# files, the model, and the model's run of the conformance battery.
+
+abt_add_gtest(NAME abt_sar_tests
+  SOURCES
+    geodesy_test.cpp
+    qgc_plan_test.cpp
+    camera_test.cpp
+    footprint_map_test.cpp
+    occupancy_test.cpp
+    reward_test.cpp
+    confidence_test.cpp
+  LIBS abt::sar)
+target_compile_definitions(abt_sar_tests PRIVATE
+  ABT_SAR_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+
+# Boost.Geometry is the footprint test's independent point-in-polygon check;
+# the occupancy tests write and read OctoMap files through OctoMap itself.
+find_package(Boost 1.71 REQUIRED)
+target_link_libraries(abt_sar_tests PRIVATE Boost::headers octomap)
