@@ -9,12 +9,26 @@ macro(abt_sar_find)
 endmacro()
 include("${PROJECT_SOURCE_DIR}/cmake/abtSarDependencies.cmake")
 
+# The shipped default scenario, compiled in so that the library and the
+# programs run the paper's trial without a file.
+set(_abt_sar_default "${CMAKE_CURRENT_SOURCE_DIR}/scenarios/paper_field_trial.yaml")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${_abt_sar_default}")
+file(READ "${_abt_sar_default}" ABT_SAR_DEFAULT_SCENARIO)
+if(ABT_SAR_DEFAULT_SCENARIO MATCHES "\\)abt_scenario\"")
+  message(FATAL_ERROR "${_abt_sar_default} contains the raw-string delimiter )abt_scenario\"")
+endif()
+configure_file(src/default_scenario.cpp.in
+  "${CMAKE_CURRENT_BINARY_DIR}/default_scenario.cpp" @ONLY)
+
 add_library(abt_sar STATIC
   src/camera.cpp
   src/footprint_map.cpp
   src/geodesy.cpp
   src/occupancy.cpp
-  src/qgc_plan.cpp)
+  src/qgc_plan.cpp
+  src/scenario.cpp
+  src/victim_search.cpp
+  "${CMAKE_CURRENT_BINARY_DIR}/default_scenario.cpp")
 add_library(abt::sar ALIAS abt_sar)
 set_target_properties(abt_sar PROPERTIES
   EXPORT_NAME sar
@@ -37,6 +51,9 @@ if(ABT_INSTALL)
     DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}"
     COMPONENT abt_development
     FILES_MATCHING PATTERN "*.hpp")
+  install(FILES "${CMAKE_CURRENT_SOURCE_DIR}/scenarios/paper_field_trial.yaml"
+    DESTINATION "${CMAKE_INSTALL_DATADIR}/abt/scenarios"
+    COMPONENT abt_development)
   install(TARGETS abt_sar EXPORT abtSarTargets
     ARCHIVE DESTINATION "${CMAKE_INSTALL_LIBDIR}" COMPONENT abt_development)
   install(EXPORT abtSarTargets

@@ -10,9 +10,15 @@ abt_add_gtest(NAME abt_sar_tests
     occupancy_test.cpp
     reward_test.cpp
     confidence_test.cpp
+    scenario_test.cpp
+    victim_search_test.cpp
+    conformance_test.cpp
   LIBS abt::sar)
 target_compile_definitions(abt_sar_tests PRIVATE
-  ABT_SAR_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  ABT_SAR_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  ABT_SAR_SCENARIOS="${PROJECT_SOURCE_DIR}/models/sar/scenarios")
+# The conformance battery lives in tests/support/.
+target_include_directories(abt_sar_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/..")
 
 # Boost.Geometry is the footprint test's independent point-in-polygon check;
 # the occupancy tests write and read OctoMap files through OctoMap itself.

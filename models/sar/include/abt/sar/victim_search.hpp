@@ -1,0 +1,265 @@
+#pragma once
+/// The paper's planner model as an abt model: a UAV searches a survey area for
+/// one static victim with a downward camera, and is rewarded for finding it,
+/// descending over it until the modelled detection confidence reaches the
+/// threshold, and confirming it (Sandino et al. 2022, Sec. Planner Design).
+///
+/// The hidden part of the state is the victim: where it is, and (for
+/// inspections of a detection that may be false) whether it is there at all.
+/// The belief over it is the solver's particle set; an observation without a
+/// detection removes the particles under the footprint, so the belief itself
+/// records where the camera has looked, and the distance term of the reward
+/// draws the UAV towards where the victim may still be.
+///
+/// What the paper leaves open and how it is read here (docs/SAR.md has the
+/// full list):
+/// - the reward is Algorithm 1 evaluated on the state after the action;
+/// - a horizontal move whose setpoint leaves the survey polygon, or a climb at
+///   an altitude limit, is refused by the geofence: the UAV holds its position
+///   and the step is flagged out of region (r_out); a climb that would cross a
+///   limit stops at it (so that z_min = 5.25 m is reachable in 2 m steps);
+/// - a crash (an obstacle within the UAV's radius of the path flown) ends the
+///   episode; so does c_v >= zeta, t >= t_max, or a seen map that already
+///   covers the whole area;
+/// - eps is measured on the footprint map the model is given (what the real
+///   camera has seen before planning); the mission layer keeps that map;
+/// - the obstacle flag says whether repeating the action would hit an
+///   obstacle: the obstacle "ahead" in the direction of travel.
+
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "abt/model.hpp"
+#include "abt/random.hpp"
+#include "abt/sar/camera.hpp"
+#include "abt/sar/confidence.hpp"
+#include "abt/sar/footprint_map.hpp"
+#include "abt/sar/occupancy.hpp"
+#include "abt/sar/reward.hpp"
+
+namespace abt::sar {
+
+/// The seven position commands of Sec. Actions. Forward is the UAV's body +y
+/// (north at yaw 0), right is body +x.
+enum class Move : std::uint8_t { forward, backward, left, right, up, down, hover };
+
+inline constexpr std::array<Move, 7> kMoves = {Move::forward, Move::backward, Move::left,
+                                               Move::right,   Move::up,       Move::down,
+                                               Move::hover};
+
+[[nodiscard]] constexpr std::string_view to_string(Move move) {
+  constexpr std::array<std::string_view, 7> names = {"forward", "backward", "left", "right",
+                                                     "up",      "down",     "hover"};
+  return names[static_cast<std::size_t>(move)];
+}
+
+/// s = (p_u, f_crash, f_roi, f_dct, p_v, c_v) plus the elapsed time and
+/// whether the victim is there at all.
+struct SearchState {
+  double x = 0.0;  ///< p_u, local frame (m); z is the height above ground
+  double y = 0.0;
+  double z = 0.0;
+  double victim_x = 0.0;  ///< p_v (m); meaningful when victim_present
+  double victim_y = 0.0;
+  double confidence = 0.0;  ///< c_v: modelled confidence of the current detection, 0 without one
+  std::int32_t steps = 0;   ///< planner steps since the mission started (t = steps * time_step)
+  bool crashed = false;         ///< f_crash
+  bool out_of_region = false;   ///< f_roi: the last move was refused by the geofence
+  bool detected = false;        ///< f_dct: the victim is inside the footprint
+  bool victim_present = true;   ///< false: the detection being inspected was false
+
+  friend bool operator==(const SearchState&, const SearchState&) = default;
+};
+
+/// o = (o_pu, o_dtc, o_pv, o_zeta, o_obs).
+struct SearchObservation {
+  double x = 0.0;  ///< o_pu: the autopilot's position estimate (m)
+  double y = 0.0;
+  double z = 0.0;
+  bool detected = false;   ///< o_dtc
+  double victim_x = 0.0;   ///< o_pv: the victim's estimated position; 0 without a detection
+  double victim_y = 0.0;
+  double confidence = 0.0;      ///< o_zeta in [0, 1]; 0 without a detection
+  bool obstacle_ahead = false;  ///< o_obs
+
+  friend bool operator==(const SearchObservation&, const SearchObservation&) = default;
+};
+
+/// The observation with its continuous parts bucketed: two observations with
+/// equal keys share a belief node.
+struct SearchObservationKey {
+  std::int32_t x = 0;
+  std::int32_t y = 0;
+  std::int32_t z = 0;
+  std::int32_t victim_x = 0;
+  std::int32_t victim_y = 0;
+  std::int32_t confidence = 0;
+  bool detected = false;
+  bool obstacle_ahead = false;
+
+  friend bool operator==(const SearchObservationKey&, const SearchObservationKey&) = default;
+};
+
+/// The planner's constants (Tab. initial_conds) and this model's own knobs.
+struct SearchSettings {
+  double z_min = 5.25;        ///< minimum altitude (m)
+  double z_max = 16.0;        ///< maximum altitude (m)
+  double climb_step = 2.0;    ///< delta_z (m)
+  double overlap = 0.4;       ///< lambda: frame overlap of a horizontal step, in [0, 1)
+  double threshold = 0.85;    ///< zeta: confirmation confidence
+  double discount = 0.95;     ///< gamma
+  double time_step = 4.0;     ///< Delta t (s)
+  double max_time = 600.0;    ///< t_max (s)
+  double yaw = 0.0;           ///< UAV yaw (rad, counter-clockwise; constant: no heading actions)
+  double uav_radius = 0.35;   ///< collision radius (m): half the X500's 0.41 m frame plus margin
+  double position_noise = 0.1;         ///< sd of the executed move, per axis (m)
+  double victim_position_noise = 0.5;  ///< sd of the victim position estimate, per axis (m)
+  double confidence_noise = 0.1;       ///< sd of o_zeta in observation_likelihood
+  double position_bucket = 2.0;        ///< observation key: UAV position cell (m)
+  double victim_bucket = 2.0;          ///< observation key: victim position cell (m)
+  double confidence_bucket = 0.1;      ///< observation key: confidence bin
+  ConfidenceReading confidence_reading = ConfidenceReading::decreasing;
+  double zeta_min = 0.10;  ///< minimum detection confidence
+  RewardConstants reward;
+
+  /// Throws abt::InvalidArgument naming the field after `where` for any
+  /// non-finite or out-of-range value (z_min >= z_max, overlap outside
+  /// [0, 1), a discount outside (0, 1], a non-positive step, bucket or time).
+  void validate(std::string_view where = "settings") const;
+
+  [[nodiscard]] ConfidenceModel confidence_model() const {
+    return {zeta_min, z_min, z_max, confidence_reading};
+  }
+};
+
+/// The initial belief over the victim.
+struct VictimPrior {
+  enum class Kind : std::uint8_t {
+    area,       ///< uniform over the survey polygon (offboard mode)
+    footprint,  ///< uniform over one camera footprint (hybrid mode's inspection)
+  };
+  Kind kind = Kind::area;
+  /// For `footprint`: the UAV position whose footprint bounds the victim.
+  Eigen::Vector3d footprint_at = Eigen::Vector3d::Zero();
+  /// The prior probability that there is no victim at all (a false detection).
+  double absent_probability = 0.0;
+};
+
+/// Everything the model is built from.
+struct SearchProblem {
+  std::vector<Eigen::Vector2d> area;  ///< the survey polygon, local frame (m)
+  Camera camera = Camera::rgb();
+  SearchSettings settings;
+  OccupancyMap occupancy;
+  /// Where the camera has looked before planning; null: nothing seen yet.
+  std::shared_ptr<const FootprintMap> seen;
+  VictimPrior prior;
+  Eigen::Vector3d start = Eigen::Vector3d::Zero();  ///< the UAV when planning starts
+  std::int32_t start_steps = 0;                     ///< planner steps already flown
+};
+
+class VictimSearchModel {
+ public:
+  using State = SearchState;
+  using Action = Move;
+  using Observation = SearchObservation;
+
+  /// Validates the problem (camera, settings, prior, start inside the area
+  /// and the altitude limits) and throws abt::InvalidArgument naming the bad
+  /// value. A null `seen` map becomes an empty one at 0.5 m cells.
+  explicit VictimSearchModel(SearchProblem problem);
+
+  // ---- the core concept ----
+  [[nodiscard]] double discount() const { return problem_.settings.discount; }
+  [[nodiscard]] State sample_initial_state(Rng& rng) const;
+  [[nodiscard]] bool is_terminal(const State& s) const;
+  [[nodiscard]] std::span<const Move> actions(const State&) const { return kMoves; }
+  [[nodiscard]] Step<State, Observation> step(const State& s, Move a, Rng& rng) const;
+
+  // ---- optional capabilities ----
+  /// An optimistic value that knows where the victim is: fly straight at the
+  /// top altitude until it is under the camera, paying the action and
+  /// distance costs, then the best of descending k climb steps and hovering
+  /// there (collecting r_dtc) or descending until confirmation; with no
+  /// victim, the action cost until t_max. Obstacles and overlap are ignored.
+  /// See docs/SAR.md.
+  [[nodiscard]] double heuristic_value(const State& s) const;
+  [[nodiscard]] SearchObservationKey observation_key(const Observation& o) const;
+  [[nodiscard]] RewardRange reward_range() const;
+  /// p(o | a, s'): Gaussian in the position estimate, the victim estimate and
+  /// the confidence; 0 when the detection or obstacle flags disagree.
+  [[nodiscard]] double observation_likelihood(const State& next, Move a,
+                                              const Observation& o) const;
+  /// States that agree with `o`: the UAV at the reported position, and the
+  /// victim at the reported estimate (a detection) or drawn from the prior
+  /// outside the footprint (no detection), or absent.
+  [[nodiscard]] std::vector<State> generate_particles(std::span<const State> previous, Move a,
+                                                      const Observation& o, std::size_t count,
+                                                      Rng& rng) const;
+
+  // ---- the model's geometry, for the mission layer, tests and pictures ----
+  [[nodiscard]] const SearchProblem& problem() const { return problem_; }
+  [[nodiscard]] const SearchSettings& settings() const { return problem_.settings; }
+  /// The setpoint change of `a` at altitude z: delta = l_FOV (1 - lambda)
+  /// along the footprint's extent in the direction of motion (Eq. delta-pos),
+  /// climb_step vertically, rotated by the yaw into the local frame.
+  [[nodiscard]] Eigen::Vector3d displacement(Move a, double z) const;
+  /// Where `a` sends a UAV at `uav`: a climb that would cross an altitude
+  /// limit stops at the limit; a climb at the limit, or a horizontal move
+  /// whose setpoint leaves the survey polygon, is refused by the geofence and
+  /// gives NaN (the step then holds the UAV and flags it out of region).
+  [[nodiscard]] Eigen::Vector3d setpoint(const Eigen::Vector3d& uav, Move a) const;
+  [[nodiscard]] Footprint footprint_at(const Eigen::Vector3d& uav) const;
+  [[nodiscard]] bool inside_area(const Eigen::Vector2d& point) const;
+  /// d_w: the Manhattan distance between the area's max and min corners.
+  [[nodiscard]] double survey_span() const { return survey_span_; }
+  /// The modelled confidence of a victim seen from `uav` (Eq. zeta with the
+  /// Manhattan distance |dx| + |dy| + z).
+  [[nodiscard]] double modelled_confidence(const State& s) const;
+  /// Whether the seen map already covers the whole area.
+  [[nodiscard]] bool area_explored() const { return explored_; }
+
+ private:
+  [[nodiscard]] Eigen::Vector2d sample_victim(Rng& rng) const;
+  [[nodiscard]] State with_detection(State s) const;
+  [[nodiscard]] Observation observe(const State& next, Move a, Rng& rng) const;
+
+  SearchProblem problem_;
+  ConfidenceModel confidence_;
+  FootprintExtent extent_at_top_;
+  Footprint unit_footprint_;   ///< the footprint at 1 m height, about the UAV, in the world frame
+  Eigen::Vector2d unit_span_;  ///< its extent along the body axes, per metre of height
+  Eigen::Vector2d area_min_;
+  Eigen::Vector2d area_max_;
+  double survey_span_ = 1.0;
+  bool explored_ = false;
+};
+
+}  // namespace abt::sar
+
+template <>
+struct std::hash<abt::sar::SearchState> {
+  std::size_t operator()(const abt::sar::SearchState& s) const noexcept;
+};
+
+template <>
+struct std::hash<abt::sar::SearchObservation> {
+  std::size_t operator()(const abt::sar::SearchObservation& o) const noexcept;
+};
+
+template <>
+struct std::hash<abt::sar::SearchObservationKey> {
+  std::size_t operator()(const abt::sar::SearchObservationKey& k) const noexcept;
+};
+
+static_assert(abt::check_model<abt::sar::VictimSearchModel>());

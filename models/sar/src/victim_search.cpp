@@ -1,0 +1,532 @@
+#include "abt/sar/victim_search.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <iomanip>
+#include <limits>
+#include <sstream>
+#include <string>
+#include <type_traits>
+#include <utility>
+
+#include "abt/errors.hpp"
+
+namespace abt::sar {
+namespace {
+
+/// A tolerance for "at the altitude limit": setpoints are sums of steps.
+constexpr double kAltitudeSlack = 1e-9;
+
+void require(bool ok, std::string_view where, const char* field, const std::string& what) {
+  if (!ok) detail::raise<InvalidArgument>(std::string(where) + "." + field + ": " + what);
+}
+
+std::string number(double value) {
+  std::ostringstream text;
+  text << std::setprecision(10) << value;
+  return text.str();
+}
+
+double gaussian_weight(double difference, double sd) {
+  const double u = difference / sd;
+  return std::exp(-0.5 * u * u);
+}
+
+/// sum_{i < n} gamma^i.
+double geometric_sum(double gamma, double n) {
+  if (n <= 0.0) return 0.0;
+  if (gamma >= 1.0) return n;
+  return (1.0 - std::pow(gamma, n)) / (1.0 - gamma);
+}
+
+}  // namespace
+
+void SearchSettings::validate(std::string_view where) const {
+  const auto finite = [](double v) { return std::isfinite(v); };
+  require(finite(z_min) && z_min >= 0.0, where, "z_min", "must be >= 0, got " + number(z_min));
+  require(finite(z_max) && z_max > z_min, where, "z_max",
+          "must be above z_min (" + number(z_min) + "), got " + number(z_max));
+  require(finite(climb_step) && climb_step > 0.0, where, "climb_step",
+          "must be positive, got " + number(climb_step));
+  require(finite(overlap) && overlap >= 0.0 && overlap < 1.0, where, "overlap",
+          "must be in [0, 1), got " + number(overlap));
+  require(finite(threshold) && threshold > 0.0 && threshold <= 1.0, where, "threshold",
+          "must be in (0, 1], got " + number(threshold));
+  require(finite(discount) && discount > 0.0 && discount <= 1.0, where, "discount",
+          "must be in (0, 1], got " + number(discount));
+  require(finite(time_step) && time_step > 0.0, where, "time_step",
+          "must be positive, got " + number(time_step));
+  require(finite(max_time) && max_time > 0.0, where, "max_time",
+          "must be positive, got " + number(max_time));
+  require(finite(yaw), where, "yaw", "must be finite, got " + number(yaw));
+  require(finite(uav_radius) && uav_radius >= 0.0, where, "uav_radius",
+          "must be >= 0, got " + number(uav_radius));
+  require(finite(position_noise) && position_noise >= 0.0, where, "position_noise",
+          "must be >= 0, got " + number(position_noise));
+  require(finite(victim_position_noise) && victim_position_noise >= 0.0, where,
+          "victim_position_noise", "must be >= 0, got " + number(victim_position_noise));
+  require(finite(confidence_noise) && confidence_noise > 0.0, where, "confidence_noise",
+          "must be positive, got " + number(confidence_noise));
+  require(finite(position_bucket) && position_bucket > 0.0, where, "position_bucket",
+          "must be positive, got " + number(position_bucket));
+  require(finite(victim_bucket) && victim_bucket > 0.0, where, "victim_bucket",
+          "must be positive, got " + number(victim_bucket));
+  require(finite(confidence_bucket) && confidence_bucket > 0.0 && confidence_bucket <= 1.0,
+          where, "confidence_bucket", "must be in (0, 1], got " + number(confidence_bucket));
+  confidence_model().validate(where);
+  reward.validate(std::string(where) + ".reward");
+}
+
+VictimSearchModel::VictimSearchModel(SearchProblem problem) : problem_(std::move(problem)) {
+  const SearchSettings& set = problem_.settings;
+  set.validate("settings");
+  problem_.camera.validate("camera");
+  if (problem_.area.size() < 3) {
+    detail::raise<InvalidArgument>("area: a survey polygon needs at least 3 corners, got " +
+                                   std::to_string(problem_.area.size()));
+  }
+  area_min_ = problem_.area.front();
+  area_max_ = problem_.area.front();
+  for (std::size_t i = 0; i < problem_.area.size(); ++i) {
+    const Eigen::Vector2d& c = problem_.area[i];
+    if (!c.allFinite()) {
+      detail::raise<InvalidArgument>("area[" + std::to_string(i) + "]: corner is not finite");
+    }
+    area_min_ = area_min_.cwiseMin(c);
+    area_max_ = area_max_.cwiseMax(c);
+  }
+  survey_span_ = (area_max_ - area_min_).sum();
+
+  const VictimPrior& prior = problem_.prior;
+  if (!(prior.absent_probability >= 0.0 && prior.absent_probability < 1.0)) {
+    detail::raise<InvalidArgument>("prior.absent_probability: must be in [0, 1), got " +
+                                   number(prior.absent_probability));
+  }
+  if (prior.kind == VictimPrior::Kind::footprint && !prior.footprint_at.allFinite()) {
+    detail::raise<InvalidArgument>("prior.footprint_at: must be finite");
+  }
+  const Eigen::Vector3d& start = problem_.start;
+  if (!start.allFinite()) detail::raise<InvalidArgument>("start: must be finite");
+  if (!inside_area(start.head<2>())) {
+    detail::raise<InvalidArgument>("start: (" + number(start.x()) + ", " + number(start.y()) +
+                                   ") is outside the survey area");
+  }
+  if (start.z() < set.z_min - kAltitudeSlack || start.z() > set.z_max + kAltitudeSlack) {
+    detail::raise<InvalidArgument>("start: altitude " + number(start.z()) + " is outside [" +
+                                   number(set.z_min) + ", " + number(set.z_max) + "]");
+  }
+  if (problem_.start_steps < 0) {
+    detail::raise<InvalidArgument>("start_steps: must be >= 0, got " +
+                                   std::to_string(problem_.start_steps));
+  }
+  if (!problem_.seen) problem_.seen = std::make_shared<const FootprintMap>(problem_.area, 0.5);
+  explored_ = problem_.seen->seen_cells() == problem_.seen->area_cells();
+  confidence_ = set.confidence_model();
+  extent_at_top_ = footprint_extent(problem_.camera, set.z_max);
+  unit_footprint_ = project_footprint(problem_.camera, {0.0, 0.0, 1.0}, set.yaw);
+  // l_FOV along the body axes, per metre of height: the footprint at yaw 0 is
+  // in body coordinates, the camera's own mounting yaw included.
+  const Footprint body = project_footprint(problem_.camera, {0.0, 0.0, 1.0}, 0.0);
+  Eigen::Vector2d low = body.corners[0];
+  Eigen::Vector2d high = body.corners[0];
+  for (const Eigen::Vector2d& c : body.corners) {
+    low = low.cwiseMin(c);
+    high = high.cwiseMax(c);
+  }
+  unit_span_ = high - low;
+}
+
+bool VictimSearchModel::inside_area(const Eigen::Vector2d& point) const {
+  if (point.x() < area_min_.x() || point.y() < area_min_.y() || point.x() > area_max_.x() ||
+      point.y() > area_max_.y()) {
+    return false;
+  }
+  return angle_sum_contains(problem_.area, point);
+}
+
+Footprint VictimSearchModel::footprint_at(const Eigen::Vector3d& uav) const {
+  // On flat ground the footprint scales with the height: the corners at 1 m,
+  // times z, about the point below the UAV (the same as project_footprint,
+  // without its trigonometry in the planner's inner loop).
+  Footprint f;
+  for (std::size_t i = 0; i < f.corners.size(); ++i) {
+    f.corners[i] = uav.head<2>() + uav.z() * unit_footprint_.corners[i];
+  }
+  return f;
+}
+
+Eigen::Vector3d VictimSearchModel::displacement(Move a, double z) const {
+  const SearchSettings& set = problem_.settings;
+  const double keep = (1.0 - set.overlap) * z;
+  Eigen::Vector2d step_body = Eigen::Vector2d::Zero();
+  switch (a) {
+    case Move::up: return {0.0, 0.0, set.climb_step};
+    case Move::down: return {0.0, 0.0, -set.climb_step};
+    case Move::hover: return Eigen::Vector3d::Zero();
+    case Move::forward: step_body.y() = unit_span_.y() * keep; break;
+    case Move::backward: step_body.y() = -unit_span_.y() * keep; break;
+    case Move::right: step_body.x() = unit_span_.x() * keep; break;
+    case Move::left: step_body.x() = -unit_span_.x() * keep; break;
+  }
+  const double c = std::cos(set.yaw);
+  const double s = std::sin(set.yaw);
+  return {c * step_body.x() - s * step_body.y(), s * step_body.x() + c * step_body.y(), 0.0};
+}
+
+Eigen::Vector3d VictimSearchModel::setpoint(const Eigen::Vector3d& uav, Move a) const {
+  const SearchSettings& set = problem_.settings;
+  Eigen::Vector3d target = uav + displacement(a, uav.z());
+  if (a == Move::up || a == Move::down) {
+    // A climb that would cross a limit stops at it; at the limit it is refused.
+    const bool at_limit = a == Move::up ? uav.z() >= set.z_max - kAltitudeSlack
+                                        : uav.z() <= set.z_min + kAltitudeSlack;
+    if (at_limit) return Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+    target.z() = std::clamp(target.z(), set.z_min, set.z_max);
+    return target;
+  }
+  if (!inside_area(target.head<2>())) {
+    return Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  }
+  return target;
+}
+
+double VictimSearchModel::modelled_confidence(const State& s) const {
+  const double distance = std::abs(s.x - s.victim_x) + std::abs(s.y - s.victim_y) + s.z;
+  return confidence_(distance);
+}
+
+VictimSearchModel::State VictimSearchModel::with_detection(State s) const {
+  s.detected = s.victim_present && !s.crashed &&
+               footprint_at({s.x, s.y, s.z}).contains({s.victim_x, s.victim_y});
+  s.confidence = s.detected ? modelled_confidence(s) : 0.0;
+  return s;
+}
+
+Eigen::Vector2d VictimSearchModel::sample_victim(Rng& rng) const {
+  if (problem_.prior.kind == VictimPrior::Kind::footprint) {
+    // The footprint is a parallelogram: corner 0 plus a share of two edges.
+    const Footprint f = footprint_at(problem_.prior.footprint_at);
+    const double u = uniform01(rng);
+    const double v = uniform01(rng);
+    return f.corners[0] + u * (f.corners[1] - f.corners[0]) + v * (f.corners[3] - f.corners[0]);
+  }
+  // Rejection from the bounding box; the map's constructor has checked that
+  // the polygon holds at least one cell, so this ends.
+  constexpr int kTries = 1 << 20;
+  for (int i = 0; i < kTries; ++i) {
+    const Eigen::Vector2d p{uniform_real(rng, area_min_.x(), area_max_.x()),
+                            uniform_real(rng, area_min_.y(), area_max_.y())};
+    if (angle_sum_contains(problem_.area, p)) return p;
+  }
+  detail::raise<ModelError>("VictimSearchModel: no victim position inside the area after " +
+                            std::to_string(kTries) + " draws");
+}
+
+VictimSearchModel::State VictimSearchModel::sample_initial_state(Rng& rng) const {
+  State s;
+  s.x = problem_.start.x();
+  s.y = problem_.start.y();
+  s.z = problem_.start.z();
+  s.steps = problem_.start_steps;
+  s.victim_present = !bernoulli(rng, problem_.prior.absent_probability);
+  const Eigen::Vector2d victim = sample_victim(rng);
+  if (s.victim_present) {
+    s.victim_x = victim.x();
+    s.victim_y = victim.y();
+  }
+  return with_detection(s);
+}
+
+bool VictimSearchModel::is_terminal(const State& s) const {
+  const SearchSettings& set = problem_.settings;
+  return s.crashed || (s.detected && s.confidence >= set.threshold) ||
+         static_cast<double>(s.steps) * set.time_step >= set.max_time || explored_;
+}
+
+VictimSearchModel::Observation VictimSearchModel::observe(const State& next, Move a,
+                                                           Rng& rng) const {
+  const SearchSettings& set = problem_.settings;
+  Observation o;
+  o.x = next.x;
+  o.y = next.y;
+  o.z = next.z;
+  o.detected = next.detected;
+  if (next.detected) {
+    o.victim_x = next.victim_x + set.victim_position_noise * standard_normal(rng);
+    o.victim_y = next.victim_y + set.victim_position_noise * standard_normal(rng);
+    o.confidence = next.confidence;
+  }
+  if (next.crashed) {
+    o.obstacle_ahead = true;
+  } else if (!problem_.occupancy.empty()) {
+    const Eigen::Vector3d here{next.x, next.y, next.z};
+    o.obstacle_ahead =
+        problem_.occupancy.path_blocked(here, here + displacement(a, next.z), set.uav_radius);
+  }
+  return o;
+}
+
+Step<VictimSearchModel::State, VictimSearchModel::Observation> VictimSearchModel::step(
+    const State& s, Move a, Rng& rng) const {
+  const SearchSettings& set = problem_.settings;
+  State next = s;
+  next.steps = s.steps + 1;
+  const Eigen::Vector3d here{s.x, s.y, s.z};
+  Eigen::Vector3d target = setpoint(here, a);
+  next.out_of_region = !target.allFinite();
+  if (next.out_of_region) target = here;  // the geofence holds the UAV
+  if (set.position_noise > 0.0) {
+    target.x() += set.position_noise * standard_normal(rng);
+    target.y() += set.position_noise * standard_normal(rng);
+    target.z() += set.position_noise * standard_normal(rng);
+  }
+  target.z() = std::clamp(target.z(), set.z_min, set.z_max);
+  next.x = target.x();
+  next.y = target.y();
+  next.z = target.z();
+  next.crashed = !problem_.occupancy.empty() &&
+                 problem_.occupancy.path_blocked(here, target, set.uav_radius);
+  next = with_detection(next);
+
+  RewardInputs in;
+  in.crashed = next.crashed;
+  in.out_of_region = next.out_of_region;
+  in.detected = next.detected;
+  in.altitude = next.z;
+  in.z_min = set.z_min;
+  in.z_max = set.z_max;
+  in.confidence = next.confidence;
+  in.threshold = set.threshold;
+  in.action_is_down = a == Move::down;
+  in.survey_span = survey_span_;
+  if (!next.crashed && !next.out_of_region && !next.detected) {
+    // Only the exploration branch reads these. Without a victim there is no
+    // distance to pay for.
+    in.victim_distance = next.victim_present ? std::abs(next.x - next.victim_x) +
+                                                   std::abs(next.y - next.victim_y)
+                                             : 0.0;
+    in.overlap = problem_.seen->overlap(footprint_at(target));
+  }
+  const double r = reward(set.reward, in);
+  Observation o = observe(next, a, rng);
+  const bool terminal = is_terminal(next);
+  return {std::move(next), std::move(o), r, terminal};
+}
+
+double VictimSearchModel::heuristic_value(const State& s) const {
+  if (is_terminal(s)) return 0.0;
+  const SearchSettings& set = problem_.settings;
+  const RewardConstants& k = set.reward;
+  const double gamma = set.discount;
+  const double remaining =
+      std::max(0.0, std::ceil(set.max_time / set.time_step - 1e-9) - static_cast<double>(s.steps));
+  const auto lowness = [&](double z) { return 1.0 - (z - set.z_min) / (set.z_max - set.z_min); };
+
+  if (!s.victim_present) return k.action * geometric_sum(gamma, remaining);
+
+  // Over a detected victim: descend k climb steps (stopping early with the
+  // confirmation bonus if the modelled confidence reaches zeta), then hover
+  // there until t_max; the best k. Algorithm 1 pays r_dtc every detected
+  // step, so hovering low without confirming can be worth more than
+  // confirming (see docs/SAR.md); the estimate takes whichever is larger.
+  const auto detected_value = [&](double z, double horizontal, double steps_left) {
+    const auto paid = [&](double altitude) { return k.detection * (1.0 + lowness(altitude)); };
+    double best = paid(z) * geometric_sum(gamma, steps_left);  // k = 0
+    double sum = 0.0;
+    double weight = 1.0;
+    double altitude = z;
+    for (double j = 1; j <= steps_left && altitude > set.z_min; ++j) {
+      altitude = std::max(set.z_min, altitude - set.climb_step);
+      if (confidence_(horizontal + altitude) >= set.threshold) {
+        best = std::max(best, sum + weight * (paid(altitude) + k.confirmation));
+        break;
+      }
+      sum += weight * paid(altitude);
+      weight *= gamma;
+      best = std::max(best, sum + weight * paid(altitude) * geometric_sum(gamma, steps_left - j));
+    }
+    return best;
+  };
+  if (s.detected) {
+    const double horizontal = std::abs(s.x - s.victim_x) + std::abs(s.y - s.victim_y);
+    return detected_value(s.z, horizontal, remaining);
+  }
+
+  // Not yet seen: fly at the top altitude along the body axes until the
+  // victim is inside the footprint, paying the action and distance costs.
+  const double c = std::cos(set.yaw);
+  const double sn = std::sin(set.yaw);
+  const double dx = s.victim_x - s.x;
+  const double dy = s.victim_y - s.y;
+  const double body_x = std::abs(c * dx + sn * dy);
+  const double body_y = std::abs(-sn * dx + c * dy);
+  const double keep = 1.0 - set.overlap;
+  const double half_w = 0.5 * extent_at_top_.width();
+  const double half_l = 0.5 * extent_at_top_.length();
+  const double nx = std::max(0.0, std::ceil((body_x - half_w) / (extent_at_top_.width() * keep)));
+  const double ny = std::max(0.0, std::ceil((body_y - half_l) / (extent_at_top_.length() * keep)));
+  const double n = std::min(nx + ny, remaining);
+  double value = 0.0;
+  double weight = 1.0;
+  const double d0 = std::abs(dx) + std::abs(dy);
+  for (double i = 0; i < n; ++i) {
+    const double d = d0 * (1.0 - (i + 1.0) / std::max(n, 1.0));
+    value += weight * (k.action - k.detection * (1.0 - std::pow(0.5, 4.0 * d / survey_span_)));
+    weight *= gamma;
+  }
+  if (n >= remaining) return value;
+  return value + weight * detected_value(set.z_max, 0.0, remaining - n);
+}
+
+SearchObservationKey VictimSearchModel::observation_key(const Observation& o) const {
+  const SearchSettings& set = problem_.settings;
+  // Nearest multiple of the bucket, so that a UAV held at z_max by the
+  // geofence (16.0, 15.95, ...) stays in one bucket.
+  const auto cell = [](double value, double size) {
+    return static_cast<std::int32_t>(std::lround(value / size));
+  };
+  SearchObservationKey key;
+  key.x = cell(o.x, set.position_bucket);
+  key.y = cell(o.y, set.position_bucket);
+  key.z = cell(o.z, set.position_bucket);
+  key.detected = o.detected;
+  key.obstacle_ahead = o.obstacle_ahead;
+  if (o.detected) {
+    key.victim_x = cell(o.victim_x, set.victim_bucket);
+    key.victim_y = cell(o.victim_y, set.victim_bucket);
+    key.confidence = cell(o.confidence, set.confidence_bucket);
+  }
+  return key;
+}
+
+RewardRange VictimSearchModel::reward_range() const {
+  const RewardConstants& k = problem_.settings.reward;
+  // Exploration: the action cost, up to r_dtc for lowness and for distance
+  // (each term is in [0, r_dtc]), and r_fov * eps with eps in [0, 1].
+  const double explore_low = k.action - 2.0 * std::abs(k.detection) - std::abs(k.overlap);
+  const double explore_high = k.action + 2.0 * std::abs(k.detection) + std::abs(k.overlap);
+  const double detect_low = -2.0 * std::abs(k.detection) - std::abs(k.confirmation);
+  const double detect_high = 2.0 * std::abs(k.detection) + std::abs(k.confirmation);
+  return {std::min({k.crash, k.out_of_region, explore_low, detect_low}),
+          std::max({k.crash, k.out_of_region, explore_high, detect_high})};
+}
+
+double VictimSearchModel::observation_likelihood(const State& next, Move a,
+                                                 const Observation& o) const {
+  const SearchSettings& set = problem_.settings;
+  if (o.detected != next.detected) return 0.0;
+  bool ahead = next.crashed;
+  if (!next.crashed && !problem_.occupancy.empty()) {
+    const Eigen::Vector3d here{next.x, next.y, next.z};
+    ahead = problem_.occupancy.path_blocked(here, here + displacement(a, next.z), set.uav_radius);
+  }
+  if (ahead != o.obstacle_ahead) return 0.0;
+  // The key's cells blur an observation by up to a bucket; the spread is the
+  // noise plus half a bucket so that a particle in the next cell still counts.
+  const double position_sd = set.position_noise + 0.5 * set.position_bucket;
+  double w = gaussian_weight(o.x - next.x, position_sd) *
+             gaussian_weight(o.y - next.y, position_sd) *
+             gaussian_weight(o.z - next.z, position_sd);
+  if (o.detected) {
+    const double victim_sd = set.victim_position_noise + 0.5 * set.victim_bucket;
+    w *= gaussian_weight(o.victim_x - next.victim_x, victim_sd) *
+         gaussian_weight(o.victim_y - next.victim_y, victim_sd) *
+         gaussian_weight(o.confidence - next.confidence, set.confidence_noise);
+  }
+  return w;
+}
+
+std::vector<VictimSearchModel::State> VictimSearchModel::generate_particles(
+    std::span<const State> previous, Move a, const Observation& o, std::size_t count,
+    Rng& rng) const {
+  const SearchSettings& set = problem_.settings;
+  std::vector<State> out;
+  out.reserve(count);
+  constexpr int kTries = 64;
+  for (std::size_t i = 0; i < count; ++i) {
+    const State base = previous.empty() ? sample_initial_state(rng)
+                                        : previous[uniform_index(rng, previous.size())];
+    State s = base;
+    s.steps = base.steps + 1;
+    s.out_of_region = !setpoint({base.x, base.y, base.z}, a).allFinite();
+    s.x = o.x + set.position_noise * standard_normal(rng);
+    s.y = o.y + set.position_noise * standard_normal(rng);
+    s.z = std::clamp(o.z + set.position_noise * standard_normal(rng), set.z_min, set.z_max);
+    s.crashed = false;
+    const Footprint seen_now = footprint_at({s.x, s.y, s.z});
+    bool placed = false;
+    for (int t = 0; t < kTries && !placed; ++t) {
+      if (o.detected) {
+        s.victim_present = true;
+        s.victim_x = o.victim_x + set.victim_position_noise * standard_normal(rng);
+        s.victim_y = o.victim_y + set.victim_position_noise * standard_normal(rng);
+        placed = seen_now.contains({s.victim_x, s.victim_y});
+      } else if (!base.victim_present) {
+        s.victim_present = false;
+        s.victim_x = 0.0;
+        s.victim_y = 0.0;
+        placed = true;
+      } else {
+        const Eigen::Vector2d v = sample_victim(rng);
+        s.victim_x = v.x();
+        s.victim_y = v.y();
+        placed = !seen_now.contains(v);
+      }
+    }
+    if (!placed && !o.detected && problem_.prior.absent_probability > 0.0) {
+      // Nowhere left for a victim the camera has not seen: it is not there.
+      s.victim_present = false;
+      s.victim_x = 0.0;
+      s.victim_y = 0.0;
+      placed = true;
+    }
+    if (!placed) continue;
+    s = with_detection(s);
+    if (s.detected == o.detected) out.push_back(s);
+  }
+  return out;
+}
+
+}  // namespace abt::sar
+
+namespace {
+
+std::size_t hash_one(double value) {
+  // + 0.0 makes -0.0 and 0.0 (which compare equal) hash alike.
+  return std::hash<std::uint64_t>{}(std::bit_cast<std::uint64_t>(value + 0.0));
+}
+
+template <class T>
+  requires std::is_integral_v<T>
+std::size_t hash_one(T value) {
+  return std::hash<T>{}(value);
+}
+
+/// One hash of all the members of a model type.
+template <class... T>
+std::size_t hash_all(const T&... values) {
+  std::size_t seed = 0;
+  (abt::hash_combine(seed, hash_one(values)), ...);
+  return seed;
+}
+
+}  // namespace
+
+std::size_t std::hash<abt::sar::SearchState>::operator()(
+    const abt::sar::SearchState& s) const noexcept {
+  return hash_all(s.x, s.y, s.z, s.victim_x, s.victim_y, s.confidence, s.steps, s.crashed,
+                  s.out_of_region, s.detected, s.victim_present);
+}
+
+std::size_t std::hash<abt::sar::SearchObservation>::operator()(
+    const abt::sar::SearchObservation& o) const noexcept {
+  return hash_all(o.x, o.y, o.z, o.detected, o.victim_x, o.victim_y, o.confidence,
+                  o.obstacle_ahead);
+}
+
+std::size_t std::hash<abt::sar::SearchObservationKey>::operator()(
+    const abt::sar::SearchObservationKey& k) const noexcept {
+  return hash_all(k.x, k.y, k.z, k.victim_x, k.victim_y, k.confidence, k.detected,
+                  k.obstacle_ahead);
+}
