@@ -36,6 +36,13 @@ add_library(abt_bench_problems STATIC abt_bench/problems.cpp)
 target_link_libraries(abt_bench_problems
   PUBLIC abt_bench_support
   PRIVATE abt::classic abt_warnings abt_sanitize)
+# The sar row is there when abt::sar is built (ABT_BUILD_SAR, on by default).
+if(TARGET abt::sar)
+  target_link_libraries(abt_bench_problems PRIVATE abt::sar)
+  target_compile_definitions(abt_bench_problems PRIVATE ABT_BENCH_HAVE_SAR=1)
+else()
+  target_compile_definitions(abt_bench_problems PRIVATE ABT_BENCH_HAVE_SAR=0)
+endif()
 
 # ---- the programs ---------------------------------------------------------------
 
@@ -45,6 +52,16 @@ target_link_libraries(abt-bench PRIVATE abt_bench_problems abt_warnings abt_sani
 add_executable(abt-micro micro/micro.cpp)
 target_link_libraries(abt-micro PRIVATE
   abt_bench_problems abt::classic benchmark::benchmark abt_warnings abt_sanitize)
+
+# The SAR model's parts and its step, when abt::sar is built.
+if(TARGET abt::sar)
+  add_executable(abt-sar-micro
+    micro/sar_micro.cpp
+    micro/footprint_micro.cpp
+    micro/occupancy_micro.cpp)
+  target_link_libraries(abt-sar-micro PRIVATE
+    abt::sar benchmark::benchmark abt_warnings abt_sanitize)
+endif()
 
 if(ABT_INSTALL)
   install(TARGETS abt-bench

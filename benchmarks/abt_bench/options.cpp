@@ -262,9 +262,9 @@ ParseOutcome parse_command_line(std::span<const std::string> args,
   raw.clock = "cpu";
 
   CLI::App app{
-      "abt-bench: plans classic POMDPs with the ABT solver and reports the mean discounted\n"
+      "abt-bench: plans POMDPs with the ABT solver and reports the mean discounted\n"
       "return with its standard error, planning time and throughput.\n\n"
-      "  abt-bench --problem tiger|tag|rocksample [--size n,k] [--runs N]\n"
+      "  abt-bench --problem tiger|tag|rocksample|sar [--size n,k] [--runs N]\n"
       "            (--episodes E | --time-ms T) [--seed S] [--max-steps M] [--json FILE]\n"
       "            [--exploration C] [--min-particles P] [--max-depth D]\n"
       "            [--leaf auto|heuristic|rollout] [--clock cpu|wall]\n",

@@ -5,6 +5,10 @@
 #include <utility>
 
 #include "abt/models/classic.hpp"
+#if ABT_BENCH_HAVE_SAR
+#include "abt/sar/scenario.hpp"
+#include "abt/sar/victim_search.hpp"
+#endif
 #include "abt/random.hpp"
 #include "abt_bench/format.hpp"
 #include "abt_bench/progress.hpp"
@@ -94,6 +98,29 @@ std::vector<Problem> make_table() {
         return models::RockSample(static_cast<int>(s.n), static_cast<int>(s.k));
       },
       no_reference));
+
+#if ABT_BENCH_HAVE_SAR
+  // The UAV victim search of Sandino et al. 2022 on the paper's field trial
+  // (the built-in scenario, models/sar/scenarios/paper_field_trial.yaml), the
+  // victim prior over the whole area as in offboard mode. A run ends at
+  // confirmation, a crash, or t_max (600 s = 150 steps of 4 s). UCB constant
+  // 50: the rewards span about -50 to +100 a step. Depth 90 from the current
+  // belief (0.95^90 = 1%); leaves take the model's heuristic. The footprint
+  // map is the model's own (nothing seen before the run): the mission
+  // simulator, not this benchmark, marks what the camera has seen.
+  table.push_back(row<sar::VictimSearchModel>(
+      ProblemInfo{"sar", "UAV victim search, the paper's SERF field trial", {},
+                  ProblemDefaults{.exploration = 50.0,
+                                  .max_depth = 90,
+                                  .horizon_from_start = false,
+                                  .min_particles = 1000,
+                                  .leaf = LeafValuation::automatic,
+                                  .max_steps = 150}},
+      [](const std::optional<Size>&) {
+        return sar::VictimSearchModel(sar::make_problem(sar::default_scenario()));
+      },
+      no_reference));
+#endif
 
   return table;
 }
