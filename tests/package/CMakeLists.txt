@@ -38,6 +38,10 @@ set(_abt_expect_classic OFF)
 if(TARGET abt::classic)
   set(_abt_expect_classic ON)
 endif()
+set(_abt_expect_sar OFF)
+if(TARGET abt::sar)
+  set(_abt_expect_sar ON)
+endif()
 
 if(ABT_INSTALL)
   add_test(NAME package.install
@@ -65,6 +69,7 @@ if(ABT_INSTALL)
         "-DABT_EXPECTED_PREFIX=${_abt_pkg_prefix}"
         "-DABT_EXPECTED_VERSION=${PROJECT_VERSION}"
         "-DABT_EXPECT_CLASSIC=${_abt_expect_classic}"
+        "-DABT_EXPECT_SAR=${_abt_expect_sar}"
       --test-command consumer)
   set_tests_properties(package.find_package PROPERTIES
     FIXTURES_REQUIRED abt_package_installed
@@ -84,6 +89,7 @@ add_test(NAME package.add_subdirectory
       ${_abt_pkg_options}
       "-DABT_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
       "-DABT_EXPECT_CLASSIC=${_abt_expect_classic}"
+      "-DABT_EXPECT_SAR=${_abt_expect_sar}"
     --test-command consumer)
 set_tests_properties(package.add_subdirectory PROPERTIES
   LABELS package

@@ -1,15 +1,22 @@
 // The consumers' program, for an installed abt (find_package_test) and for abt added as a
 // subproject (add_subdirectory_test): plans a toy problem (coin_check.hpp) and, when the
-// classic models component is there, Tiger (classic_check.hpp).
+// classic models component is there, Tiger (classic_check.hpp), and with the
+// SAR component the paper's victim search (sar_check.hpp).
 #include "coin_check.hpp"
 #ifdef ABT_TEST_CLASSIC
 #include "classic_check.hpp"
+#endif
+#ifdef ABT_TEST_SAR
+#include "sar_check.hpp"
 #endif
 
 int main() {
   int failed = coin::run_check();
 #ifdef ABT_TEST_CLASSIC
   failed |= classic_check::run_tiger_check();
+#endif
+#ifdef ABT_TEST_SAR
+  failed |= sar_check::run_search_check();
 #endif
   return failed;
 }
