@@ -176,6 +176,9 @@ TEST(VictimSearch, FlyingIntoTheTreeCrashes) {
   EXPECT_FALSE(beside.next_state.crashed);
   EXPECT_NEAR(beside.next_state.y, 39.5 + 0.6 * 5.25 * 1.52 / 4.7, 1e-9);
   EXPECT_TRUE(beside.observation.obstacle_ahead);
+  EXPECT_TRUE(model.obstacle_ahead({12, 40.52, 5.25}, Move::forward));
+  EXPECT_FALSE(model.obstacle_ahead({12, 40.52, 5.25}, Move::backward));
+  EXPECT_TRUE(model.obstacle_ahead({12, 44, 6}, Move::down));  // onto the canopy
   // At 6 m the UAV clears the 5 m tree; in the open nothing is ahead.
   const auto over = model.step(at(12, 39.5, 6, 1, 1), Move::forward, rng);
   EXPECT_FALSE(over.observation.obstacle_ahead);

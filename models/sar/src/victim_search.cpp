@@ -191,6 +191,12 @@ Eigen::Vector3d VictimSearchModel::setpoint(const Eigen::Vector3d& uav, Move a) 
   return target;
 }
 
+bool VictimSearchModel::obstacle_ahead(const Eigen::Vector3d& uav, Move a) const {
+  if (problem_.occupancy.empty()) return false;
+  return problem_.occupancy.path_blocked(uav, uav + displacement(a, uav.z()),
+                                         problem_.settings.uav_radius);
+}
+
 double VictimSearchModel::modelled_confidence(const State& s) const {
   const double distance = std::abs(s.x - s.victim_x) + std::abs(s.y - s.victim_y) + s.z;
   return confidence_(distance);
@@ -257,13 +263,7 @@ VictimSearchModel::Observation VictimSearchModel::observe(const State& next, Mov
     o.victim_y = next.victim_y + set.victim_position_noise * standard_normal(rng);
     o.confidence = next.confidence;
   }
-  if (next.crashed) {
-    o.obstacle_ahead = true;
-  } else if (!problem_.occupancy.empty()) {
-    const Eigen::Vector3d here{next.x, next.y, next.z};
-    o.obstacle_ahead =
-        problem_.occupancy.path_blocked(here, here + displacement(a, next.z), set.uav_radius);
-  }
+  o.obstacle_ahead = next.crashed || obstacle_ahead({next.x, next.y, next.z}, a);
   return o;
 }
 
@@ -416,11 +416,7 @@ double VictimSearchModel::observation_likelihood(const State& next, Move a,
                                                  const Observation& o) const {
   const SearchSettings& set = problem_.settings;
   if (o.detected != next.detected) return 0.0;
-  bool ahead = next.crashed;
-  if (!next.crashed && !problem_.occupancy.empty()) {
-    const Eigen::Vector3d here{next.x, next.y, next.z};
-    ahead = problem_.occupancy.path_blocked(here, here + displacement(a, next.z), set.uav_radius);
-  }
+  const bool ahead = next.crashed || obstacle_ahead({next.x, next.y, next.z}, a);
   if (ahead != o.obstacle_ahead) return 0.0;
   // The key's cells blur an observation by up to a bucket; the spread is the
   // noise plus half a bucket so that a particle in the next cell still counts.

@@ -220,6 +220,9 @@ class VictimSearchModel {
   /// gives NaN (the step then holds the UAV and flags it out of region).
   [[nodiscard]] Eigen::Vector3d setpoint(const Eigen::Vector3d& uav, Move a) const;
   [[nodiscard]] Footprint footprint_at(const Eigen::Vector3d& uav) const;
+  /// o_obs: whether flying `a` from `uav` (the move's full displacement,
+  /// geofence aside) would bring an obstacle within the UAV's radius.
+  [[nodiscard]] bool obstacle_ahead(const Eigen::Vector3d& uav, Move a) const;
   [[nodiscard]] bool inside_area(const Eigen::Vector2d& point) const;
   /// d_w: the Manhattan distance between the area's max and min corners.
   [[nodiscard]] double survey_span() const { return survey_span_; }
