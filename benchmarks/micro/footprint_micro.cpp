@@ -78,4 +78,3 @@ void ProjectAndOverlap_Yaw0(benchmark::State& state) {
 BENCHMARK(Overlap_Yaw0);
 BENCHMARK(Overlap_Yaw30);
 BENCHMARK(ProjectAndOverlap_Yaw0);
-

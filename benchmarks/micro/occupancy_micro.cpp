@@ -44,7 +44,8 @@ std::vector<Move> moves(const Vector3d& low, const Vector3d& high, std::uint64_t
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   std::vector<Move> out;
   for (std::size_t i = 0; i < kQueries; ++i) {
-    const Vector3d from = low + (high - low).cwiseProduct(Vector3d(unit(rng), unit(rng), unit(rng)));
+    const Vector3d from =
+        low + (high - low).cwiseProduct(Vector3d(unit(rng), unit(rng), unit(rng)));
     Vector3d to = from;
     const auto axis = static_cast<int>(unit(rng) * 3.0) % 3;
     const double sign = unit(rng) < 0.5 ? -1.0 : 1.0;
@@ -107,4 +108,3 @@ BENCHMARK(PathBlockedOpenAir);
 BENCHMARK(PathBlockedNearTree);
 
 }  // namespace
-

@@ -334,8 +334,7 @@ TEST(Camera, ValidateNamesEachBadField) {
 TEST(Camera, ValidateMessageShowsTheValue) {
   Camera cam = Camera::rgb();
   cam.focal_length_mm = -1.0;
-  EXPECT_EQ(error_of([&] { cam.validate(); }),
-            "camera.focal_length_mm: must be positive, got -1");
+  EXPECT_EQ(error_of([&] { cam.validate(); }), "camera.focal_length_mm: must be positive, got -1");
 }
 
 TEST(Camera, ValidateAcceptsTiltsJustBelowTheHorizon) {

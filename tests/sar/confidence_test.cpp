@@ -23,11 +23,11 @@ constexpr double kRgbAt10 = 0.900;
 TEST(Confidence, DecreasingReadingByHand) {
   const ConfidenceModel model;  // the paper's constants, decreasing by default
   EXPECT_EQ(model.reading, ConfidenceReading::decreasing);
-  EXPECT_DOUBLE_EQ(model(16.0), 0.10);                             // zeta_min at z_max
-  EXPECT_DOUBLE_EQ(model(10.0), 0.10 + 0.90 * 6.0 / 10.75);        // 0.6023
-  EXPECT_DOUBLE_EQ(model(5.25), 1.0);                              // 1 at z_min
-  EXPECT_DOUBLE_EQ(model(2.0), 1.0);                               // clamped
-  EXPECT_DOUBLE_EQ(model(40.0), 0.10);                             // clamped
+  EXPECT_DOUBLE_EQ(model(16.0), 0.10);                       // zeta_min at z_max
+  EXPECT_DOUBLE_EQ(model(10.0), 0.10 + 0.90 * 6.0 / 10.75);  // 0.6023
+  EXPECT_DOUBLE_EQ(model(5.25), 1.0);                        // 1 at z_min
+  EXPECT_DOUBLE_EQ(model(2.0), 1.0);                         // clamped
+  EXPECT_DOUBLE_EQ(model(40.0), 0.10);                       // clamped
 }
 
 TEST(Confidence, LiteralReadingByHand) {
@@ -65,8 +65,7 @@ TEST(Confidence, LiteralReadingContradictsThePapersData) {
 
 TEST(Confidence, ParsesReadings) {
   EXPECT_EQ(abt::sar::parse_confidence_reading("literal", "x"), ConfidenceReading::literal);
-  EXPECT_EQ(abt::sar::parse_confidence_reading("decreasing", "x"),
-            ConfidenceReading::decreasing);
+  EXPECT_EQ(abt::sar::parse_confidence_reading("decreasing", "x"), ConfidenceReading::decreasing);
   EXPECT_EQ(abt::sar::to_string(ConfidenceReading::literal), "literal");
   try {
     (void)abt::sar::parse_confidence_reading("growing", "a.yaml: planner.confidence_reading");

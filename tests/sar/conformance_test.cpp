@@ -1,9 +1,10 @@
 // The model conformance battery (tests/support/conformance.hpp) for the
 // victim-search model: the paper's trial over the whole area (offboard), and
 // an inspection of one footprint that may hold no victim (hybrid).
+#include "support/conformance.hpp"
+
 #include "abt/sar/scenario.hpp"
 #include "abt/sar/victim_search.hpp"
-#include "support/conformance.hpp"
 
 namespace abt::test {
 

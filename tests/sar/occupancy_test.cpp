@@ -154,7 +154,8 @@ bool brute_blocked(const std::vector<Leaf>& leaves, const Vector3d& a, const Vec
   const Vector3d low = a.cwiseMin(b).array() - r;
   const Vector3d high = a.cwiseMax(b).array() + r;
   for (const Leaf& leaf : leaves) {
-    if ((leaf.high.array() < low.array()).any() || (leaf.low.array() > high.array()).any()) continue;
+    if ((leaf.high.array() < low.array()).any() || (leaf.low.array() > high.array()).any())
+      continue;
     if (segment_distance2(a, b, leaf) <= r * r) return true;
   }
   return false;
@@ -259,7 +260,8 @@ TEST(OccupancyMap, ObstaclesFarApartStayExact) {
   EXPECT_TRUE(map.collides(Vector3d(4001.25, 4000.5, 0.5), 0.25));
   EXPECT_FALSE(map.collides(Vector3d(4001.25, 4000.5, 0.5), 0.2));
   EXPECT_FALSE(map.collides(Vector3d(0.0, 0.0, 0.5), 10.0));
-  EXPECT_TRUE(map.path_blocked(Vector3d(-4010.0, -3999.5, 0.5), Vector3d(4010.0, -3999.5, 0.5), 0.1));
+  EXPECT_TRUE(
+      map.path_blocked(Vector3d(-4010.0, -3999.5, 0.5), Vector3d(4010.0, -3999.5, 0.5), 0.1));
   EXPECT_FALSE(map.path_blocked(Vector3d(-4010.0, 0.0, 0.5), Vector3d(4010.0, 0.0, 0.5), 1.0));
 }
 
@@ -354,8 +356,8 @@ TEST(OccupancyMap, PathGrazingTheTreeWithinTheRadiusIsBlocked) {
 
 TEST(OccupancyMap, ZeroLengthPathIsACollisionCheck) {
   const OccupancyMap& map = paper_map();
-  for (const Vector3d& p : {Vector3d(6.125, 20.125, 5.25), Vector3d(17.0, 41.875, 0.5),
-                            Vector3d(12.0, 10.0, 8.0)}) {
+  for (const Vector3d& p :
+       {Vector3d(6.125, 20.125, 5.25), Vector3d(17.0, 41.875, 0.5), Vector3d(12.0, 10.0, 8.0)}) {
     for (const double r : {0.0, 0.1, 0.125, 0.25, 1.0}) {
       EXPECT_EQ(map.path_blocked(p, p, r), map.collides(p, r)) << p.transpose() << " r " << r;
     }
@@ -370,8 +372,8 @@ TEST(OccupancyMap, ZeroLengthPathIsACollisionCheck) {
 /// `lattice`: only for a resolution that is a power of two, where the oracle's
 /// cube faces (centre +- half size) are exact too.
 void expect_agrees_with_brute_force(const OccupancyMap& map, const std::vector<Vector3d>& focus,
-                                    double spread, double max_radius, bool use_lattice,
-                                    int queries, std::uint64_t seed) {
+                                    double spread, double max_radius, bool use_lattice, int queries,
+                                    std::uint64_t seed) {
   ASSERT_NE(map.tree(), nullptr);
   const std::vector<Leaf> leaves = occupied_leaves(*map.tree());
   std::mt19937_64 rng(seed);
@@ -388,8 +390,8 @@ void expect_agrees_with_brute_force(const OccupancyMap& map, const std::vector<V
   for (int q = 0; q < queries; ++q) {
     const bool lattice = use_lattice && pick(4) == 0;
     const Vector3d a = point(lattice);
-    const double r = lattice ? pick(static_cast<int>(max_radius * 16) + 1) / 16.0
-                             : max_radius * unit(rng);
+    const double r =
+        lattice ? pick(static_cast<int>(max_radius * 16) + 1) / 16.0 : max_radius * unit(rng);
     Vector3d b;
     const int kind = pick(3);
     if (kind == 0) {
@@ -405,8 +407,8 @@ void expect_agrees_with_brute_force(const OccupancyMap& map, const std::vector<V
         << "collides at " << a.transpose() << " r " << r << " (query " << q << ")";
     const bool blocked = map.path_blocked(a, b, r);
     ASSERT_EQ(blocked, brute_blocked(leaves, a, b, r))
-        << "path from " << a.transpose() << " to " << b.transpose() << " r " << r << " (query "
-        << q << ")";
+        << "path from " << a.transpose() << " to " << b.transpose() << " r " << r << " (query " << q
+        << ")";
     hits += collides ? 1 : 0;
     path_hits += blocked ? 1 : 0;
   }
@@ -419,8 +421,9 @@ void expect_agrees_with_brute_force(const OccupancyMap& map, const std::vector<V
 
 TEST(OccupancyMap, AgreesWithBruteForceOnTheScene) {
   expect_agrees_with_brute_force(
-      paper_map(), {Vector3d(6.0, 20.0, 2.5), Vector3d(17.25, 40.9, 0.75), Vector3d(8.0, 22.0, 5.0)},
-      3.0, 1.2, true, 4000, 20220305);
+      paper_map(),
+      {Vector3d(6.0, 20.0, 2.5), Vector3d(17.25, 40.9, 0.75), Vector3d(8.0, 22.0, 5.0)}, 3.0, 1.2,
+      true, 4000, 20220305);
 }
 
 /// A tree as a mapping run leaves it: occupied and free leaves of several
@@ -430,7 +433,8 @@ std::unique_ptr<octomap::OcTree> surveyed_tree() {
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> coordinate(-1.5, 1.5);
   for (int i = 0; i < 400; ++i) {
-    const octomap::point3d p(static_cast<float>(coordinate(rng)), static_cast<float>(coordinate(rng)),
+    const octomap::point3d p(static_cast<float>(coordinate(rng)),
+                             static_cast<float>(coordinate(rng)),
                              static_cast<float>(coordinate(rng)));
     tree->updateNode(p, i % 3 != 0);
   }
@@ -476,7 +480,8 @@ TEST_F(OccupancyFiles, AgreesWithBruteForceOnALoadedSurvey) {
   const std::vector<Leaf> truth = occupied_leaves(*original);
   std::uint64_t voxels = 0;
   for (const Leaf& leaf : truth) {
-    const auto span = static_cast<std::uint64_t>(std::llround((leaf.high.x() - leaf.low.x()) / 0.1));
+    const auto span =
+        static_cast<std::uint64_t>(std::llround((leaf.high.x() - leaf.low.x()) / 0.1));
     voxels += span * span * span;
   }
   for (const fs::path& path : {full, binary}) {
@@ -566,7 +571,8 @@ TEST_F(OccupancyFiles, LoadsCoarseLeaves) {
   EXPECT_TRUE(map.collides(Vector3d(corner + 128, corner + 128, corner + 128), 0.0));
   EXPECT_TRUE(map.collides(Vector3d(corner + 256.5, corner + 10, corner + 10), 0.5));
   EXPECT_FALSE(map.collides(Vector3d(corner + 256.5, corner + 10, corner + 10), 0.4));
-  EXPECT_TRUE(map.path_blocked(Vector3d(0, 0, 0), Vector3d(corner + 1, corner + 1, corner + 1), 0.0));
+  EXPECT_TRUE(
+      map.path_blocked(Vector3d(0, 0, 0), Vector3d(corner + 1, corner + 1, corner + 1), 0.0));
   // And one free leaf: nothing occupied.
   EXPECT_TRUE(OccupancyMap::load(write("free.bt", chain_bt(8, 1.0, true))).empty());
   // A 16-voxel leaf (depth 12) at res 0.5.
@@ -623,8 +629,8 @@ TEST_F(OccupancyFiles, TruncatedOrMalformedData) {
 
 TEST_F(OccupancyFiles, MalformedHeaders) {
   const std::string head = "# Octomap OcTree binary file\n";
-  EXPECT_TRUE(contains(load_error(write("a.bt", head + "id OcTree\nsize 0\ndata\n")),
-                       "no 'res' line"));
+  EXPECT_TRUE(
+      contains(load_error(write("a.bt", head + "id OcTree\nsize 0\ndata\n")), "no 'res' line"));
   EXPECT_TRUE(contains(load_error(write("b.bt", head + "id OcTree\nsize 0\nres -1\ndata\n")),
                        "positive resolution"));
   EXPECT_TRUE(contains(load_error(write("c.bt", head + "id OcTree\nsize x\nres 1\ndata\n")),
@@ -656,12 +662,14 @@ TEST(OccupancyMap, RejectsBadCylinders) {
             "scene.cylinders[tree].radius: must be positive, got 0");
   EXPECT_EQ(scene_error([](Scene& s) { s.cylinders[0].height = -1.0; }),
             "scene.cylinders[tree].height: must be positive, got -1");
-  EXPECT_EQ(scene_error([](Scene& s) { s.cylinders[0].radius = std::numeric_limits<double>::infinity(); }),
+  EXPECT_EQ(scene_error(
+                [](Scene& s) { s.cylinders[0].radius = std::numeric_limits<double>::infinity(); }),
             "scene.cylinders[tree].radius: must be finite, got inf");
   EXPECT_EQ(scene_error([](Scene& s) { s.cylinders[0].centre.y() = std::nan(""); }),
             "scene.cylinders[tree].centre: must be finite, got (6, nan)");
-  EXPECT_EQ(scene_error([](Scene& s) { s.cylinders[0].base = -std::numeric_limits<double>::infinity(); }),
-            "scene.cylinders[tree].base: must be finite, got -inf");
+  EXPECT_EQ(
+      scene_error([](Scene& s) { s.cylinders[0].base = -std::numeric_limits<double>::infinity(); }),
+      "scene.cylinders[tree].base: must be finite, got -inf");
   EXPECT_TRUE(contains(scene_error([](Scene& s) {
                          s.cylinders.push_back(paper_tree());
                          s.cylinders[1].name.clear();

@@ -91,11 +91,11 @@ TEST(Reward, ExplorationAtTopAltitudeOverTheVictimCostsTheActionOnly) {
 
 TEST(Reward, ExplorationChargesLownessDistanceAndOverlap) {
   RewardInputs in = paper_inputs();
-  in.altitude = 5.25;                        // - 25 * 1
+  in.altitude = 5.25;                       // - 25 * 1
   in.victim_distance = in.survey_span / 4;  // - 25 * (1 - 0.5^1) = -12.5
-  in.overlap = 0.4;                          // + (-5) * 0.4 = -2
+  in.overlap = 0.4;                         // + (-5) * 0.4 = -2
   EXPECT_DOUBLE_EQ(reward({}, in), -2.5 - 25.0 - 12.5 - 2.0);
-  in.altitude = 10.625;                      // - 25 * 0.5
+  in.altitude = 10.625;                     // - 25 * 0.5
   in.victim_distance = in.survey_span / 2;  // - 25 * (1 - 0.25)
   in.overlap = 1.0;
   EXPECT_DOUBLE_EQ(reward({}, in), -2.5 - 12.5 - 18.75 - 5.0);

@@ -105,7 +105,8 @@ TEST(Scenario, ThermalPresetAndAdjustedCamera) {
 }
 
 TEST(Scenario, RejectsNegativeAltitude) {
-  const std::string what = error_of(with_line("start: {x: 0, y: 0, z: 16}", "start: {x: 0, y: 0, z: -1}"));
+  const std::string what =
+      error_of(with_line("start: {x: 0, y: 0, z: 16}", "start: {x: 0, y: 0, z: -1}"));
   EXPECT_NE(what.find("trial.yaml:"), std::string::npos) << what;
   EXPECT_NE(what.find("start"), std::string::npos) << what;
   EXPECT_NE(what.find("-1"), std::string::npos) << what;
@@ -134,8 +135,8 @@ TEST(Scenario, RejectsAnUnknownKeyWithItsLine) {
   EXPECT_NE(what.find("planner.climb_stp: unknown key"), std::string::npos) << what;
   // The line of the key in the shipped file.
   const std::string yaml = shipped_yaml();
-  const std::size_t line =
-      1 + static_cast<std::size_t>(std::count(yaml.begin(), yaml.begin() + yaml.find("  climb_step"), '\n'));
+  const std::size_t line = 1 + static_cast<std::size_t>(std::count(
+                                   yaml.begin(), yaml.begin() + yaml.find("  climb_step"), '\n'));
   EXPECT_NE(what.find("trial.yaml:" + std::to_string(line) + ":"), std::string::npos) << what;
   const std::string top = error_of(shipped_yaml() + "\nvictims: []\n");
   EXPECT_NE(top.find("victims: unknown key"), std::string::npos) << top;

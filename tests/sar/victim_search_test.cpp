@@ -206,7 +206,8 @@ TEST(VictimSearch, WholeAreaSeenEndsTheSearch) {
   SearchProblem p = exact_problem();
   auto seen = std::make_shared<abt::sar::FootprintMap>(p.area, 2.0);
   for (double x = 0; x <= 26; x += 4) {
-    for (double y = 0; y <= 64; y += 3) seen->mark_seen(VictimSearchModel(p).footprint_at({x, y, 16}));
+    for (double y = 0; y <= 64; y += 3)
+      seen->mark_seen(VictimSearchModel(p).footprint_at({x, y, 16}));
   }
   ASSERT_DOUBLE_EQ(seen->coverage(), 1.0);
   p.seen = seen;
@@ -266,7 +267,7 @@ TEST(VictimSearch, ObservationKeyBucketsContinuousParts) {
   a.y = 7.9;
   a.z = 16.0;
   abt::sar::SearchObservation b = a;
-  b.x = 4.9;  // 2.45 -> 2, as 1.6 -> 2
+  b.x = 4.9;   // 2.45 -> 2, as 1.6 -> 2
   b.z = 15.9;  // a UAV just under the ceiling stays in the top bucket
   EXPECT_EQ(model.observation_key(a), model.observation_key(b));
   b.x = 5.1;  // 2.55 -> 3

@@ -1,7 +1,6 @@
 #include "abt/sar/camera.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -9,18 +8,11 @@
 #include <Eigen/Geometry>
 
 #include "abt/errors.hpp"
+#include "abt/sar/detail/format.hpp"
 
 namespace abt::sar {
 
 namespace {
-
-/// Shortest text that reads back as the same double, so a message shows the
-/// value the caller passed ("-1", "0.1", "nan") rather than a rounded one.
-std::string number_text(double value) {
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return std::string(buffer, result.ptr);
-}
 
 [[noreturn]] void reject(std::string_view where, std::string_view field, std::string_view why,
                          const std::string& got) {
@@ -35,12 +27,12 @@ std::string number_text(double value) {
 }
 
 void require_positive(std::string_view where, std::string_view field, double value) {
-  if (!std::isfinite(value)) reject(where, field, "must be finite", number_text(value));
-  if (!(value > 0.0)) reject(where, field, "must be positive", number_text(value));
+  if (!std::isfinite(value)) reject(where, field, "must be finite", detail::format_number(value));
+  if (!(value > 0.0)) reject(where, field, "must be positive", detail::format_number(value));
 }
 
 void require_finite(std::string_view where, std::string_view field, double value) {
-  if (!std::isfinite(value)) reject(where, field, "must be finite", number_text(value));
+  if (!std::isfinite(value)) reject(where, field, "must be finite", detail::format_number(value));
 }
 
 void require_pixels(std::string_view where, std::string_view field, int value) {
@@ -54,9 +46,9 @@ void require_below_horizon(std::string_view where, std::string_view field, doubl
   const double half_fov_deg = half_fov_rad * 180.0 / std::numbers::pi;
   if (!(std::abs(tilt_deg) + half_fov_deg < 90.0)) {
     reject(where, field,
-           "with the half field of view of " + number_text(half_fov_deg) +
+           "with the half field of view of " + detail::format_number(half_fov_deg) +
                " deg it must stay below 90 deg in magnitude so that the footprint is finite",
-           number_text(tilt_deg));
+           detail::format_number(tilt_deg));
   }
 }
 
@@ -133,7 +125,8 @@ void Camera::validate(std::string_view where) const {
 FootprintExtent footprint_extent(const Camera& camera, double altitude) {
   if (!std::isfinite(altitude) || altitude < 0.0) {
     detail::raise<InvalidArgument>(
-        "footprint_extent: altitude must be finite and non-negative, got " + number_text(altitude));
+        "footprint_extent: altitude must be finite and non-negative, got " +
+        detail::format_number(altitude));
   }
   const double two_f = 2.0 * camera.focal_length_mm;
   const Reach along_y =

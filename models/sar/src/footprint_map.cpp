@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <array>
-#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -10,6 +9,7 @@
 #include <utility>
 
 #include "abt/errors.hpp"
+#include "abt/sar/detail/format.hpp"
 
 namespace abt::sar {
 
@@ -17,20 +17,13 @@ namespace {
 
 constexpr double kMaxCells = static_cast<double>(std::size_t{1} << 26);
 
-/// Shortest text that reads back as the same double, for error messages.
-std::string number_text(double value) {
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return std::string(buffer, result.ptr);
-}
-
 /// Appended piece by piece: GCC 12 at -O3 warns falsely (-Wrestrict) on
 /// "(" + std::string here.
 std::string point_text(const Eigen::Vector2d& p) {
   std::string text = "(";
-  text += number_text(p.x());
+  text += detail::format_number(p.x());
   text += ", ";
-  text += number_text(p.y());
+  text += detail::format_number(p.y());
   text += ')';
   return text;
 }
@@ -94,7 +87,7 @@ FootprintMap::FootprintMap(std::vector<Eigen::Vector2d> region, double cell_size
   }
   if (!std::isfinite(cell_size_) || !(cell_size_ > 0.0)) {
     detail::raise<InvalidArgument>("FootprintMap: cell_size must be positive and finite, got " +
-                                   number_text(cell_size_));
+                                   detail::format_number(cell_size_));
   }
   inverse_cell_size_ = 1.0 / cell_size_;
 
@@ -110,9 +103,9 @@ FootprintMap::FootprintMap(std::vector<Eigen::Vector2d> region, double cell_size
   const double columns = std::max(1.0, std::ceil((high.x() - low.x()) / cell_size_));
   const double rows = std::max(1.0, std::ceil((high.y() - low.y()) / cell_size_));
   if (!(columns * rows <= kMaxCells)) {
-    detail::raise<InvalidArgument>("FootprintMap: cell_size " + number_text(cell_size_) +
-                                   " gives a grid of " + number_text(columns) + " x " +
-                                   number_text(rows) + " cells, more than 2^26");
+    detail::raise<InvalidArgument>("FootprintMap: cell_size " + detail::format_number(cell_size_) +
+                                   " gives a grid of " + detail::format_number(columns) + " x " +
+                                   detail::format_number(rows) + " cells, more than 2^26");
   }
   columns_ = static_cast<std::size_t>(columns);
   rows_ = static_cast<std::size_t>(rows);
@@ -135,7 +128,7 @@ FootprintMap::FootprintMap(std::vector<Eigen::Vector2d> region, double cell_size
   if (area_cells_ == 0) {
     detail::raise<InvalidArgument>(
         "FootprintMap: no cell centre lies inside the region at cell_size " +
-        number_text(cell_size_) + "; the cells are too coarse for it");
+        detail::format_number(cell_size_) + "; the cells are too coarse for it");
   }
 }
 

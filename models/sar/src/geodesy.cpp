@@ -1,14 +1,13 @@
 #include "abt/sar/geodesy.hpp"
 
 #include <cmath>
-#include <ios>
-#include <sstream>
 #include <string>
 #include <string_view>
 
 #include <GeographicLib/LocalCartesian.hpp>
 
 #include "abt/errors.hpp"
+#include "abt/sar/detail/format.hpp"
 
 namespace abt::sar {
 
@@ -24,20 +23,12 @@ struct LocalFrame::Impl {
 
 namespace {
 
-/// Enough digits to tell apart coordinates a few millimetres apart, without
-/// the noise of round-trip precision ("0.1" stays "0.1").
-std::string number_text(double value) {
-  std::ostringstream out;
-  out.precision(15);
-  out << value;
-  return out.str();
-}
-
 void check_finite(double value, std::string_view where, std::string_view name,
                   std::string_view unit) {
   if (!std::isfinite(value)) {
     detail::raise<InvalidArgument>(std::string(where) + " " + std::string(name) + " " +
-                                   number_text(value) + " " + std::string(unit) + " is not finite");
+                                   detail::format_number(value) + " " + std::string(unit) +
+                                   " is not finite");
   }
 }
 
@@ -45,8 +36,9 @@ void check_range(double value, double limit, std::string_view where, std::string
   check_finite(value, where, name, "deg");
   if (value < -limit || value > limit) {
     detail::raise<InvalidArgument>(std::string(where) + " " + std::string(name) + " " +
-                                   number_text(value) + " deg is outside [" + number_text(-limit) +
-                                   ", " + number_text(limit) + "]");
+                                   detail::format_number(value) + " deg is outside [" +
+                                   detail::format_number(-limit) + ", " +
+                                   detail::format_number(limit) + "]");
   }
 }
 

@@ -18,6 +18,7 @@
 #include <utility>
 
 #include "abt/errors.hpp"
+#include "abt/sar/detail/format.hpp"
 
 namespace abt::sar {
 
@@ -52,15 +53,9 @@ using Brick = std::array<std::uint16_t, kBlock * kBlock>;
 /// Brick numbers of 16^3 bricks, at [(z * 16 + y) * 16 + x].
 using BrickTable = std::array<std::uint32_t, kBlock * kBlock * kBlock>;
 
-/// Shortest text that reads back as the same double, for messages and headers.
-std::string number_text(double value) {
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return std::string(buffer, result.ptr);
-}
-
 std::string point_text(const Vector3d& p) {
-  return "(" + number_text(p.x()) + ", " + number_text(p.y()) + ", " + number_text(p.z()) + ")";
+  return "(" + detail::format_number(p.x()) + ", " + detail::format_number(p.y()) + ", " +
+         detail::format_number(p.z()) + ")";
 }
 
 [[noreturn]] void fail(const std::string& message) { detail::raise<InvalidArgument>(message); }
@@ -164,12 +159,12 @@ inline bool good_query(const Vector3d& p, double radius) {
 }
 
 [[noreturn, gnu::cold, gnu::noinline]] void reject_query(const Vector3d& p, double radius,
-                                                        const char* caller, const char* what) {
+                                                         const char* caller, const char* what) {
   if (!p.allFinite()) {
     fail(std::string("OccupancyMap::") + caller + ": " + what + " is not finite: " + point_text(p));
   }
   fail(std::string("OccupancyMap::") + caller + ": radius must be finite and non-negative, got " +
-       number_text(radius));
+       detail::format_number(radius));
 }
 
 }  // namespace
@@ -200,17 +195,17 @@ struct OccupancyMap::Impl {
   [[nodiscard]] std::uint16_t row(int bx, int j, int k) const {
     const int by = j >> kBlockBits;
     const int bz = k >> kBlockBits;
-    const std::size_t super =
-        (static_cast<std::size_t>(bz >> kBlockBits) * supers_[1] +
-         static_cast<std::size_t>(by >> kBlockBits)) *
-            supers_[0] +
-        static_cast<std::size_t>(bx >> kBlockBits);
+    const std::size_t super = (static_cast<std::size_t>(bz >> kBlockBits) * supers_[1] +
+                               static_cast<std::size_t>(by >> kBlockBits)) *
+                                  supers_[0] +
+                              static_cast<std::size_t>(bx >> kBlockBits);
     const std::size_t sub = (static_cast<std::size_t>(bz & (kBlock - 1)) * kBlock +
                              static_cast<std::size_t>(by & (kBlock - 1))) *
                                 kBlock +
                             static_cast<std::size_t>(bx & (kBlock - 1));
     const std::uint32_t brick = tables_[top_[super]][sub];
-    return bricks_[brick][static_cast<std::size_t>((k & (kBlock - 1)) * kBlock + (j & (kBlock - 1)))];
+    return bricks_[brick]
+                  [static_cast<std::size_t>((k & (kBlock - 1)) * kBlock + (j & (kBlock - 1)))];
   }
 
   /// Calls test(i) for each occupied voxel i in [i0, i1] of row (j, k) until
@@ -274,8 +269,8 @@ struct OccupancyMap::Impl {
 
   double inverse_resolution_;
   bool has_voxels_ = false;
-  std::array<int, 3> origin_{};  ///< key - kKeyOffset of voxel index 0, a multiple of 256
-  std::array<int, 3> extent_{};  ///< grid edge in voxels
+  std::array<int, 3> origin_{};        ///< key - kKeyOffset of voxel index 0, a multiple of 256
+  std::array<int, 3> extent_{};        ///< grid edge in voxels
   std::array<int, 3> occupied_low_{};  ///< occupied bounding box in voxel indices
   std::array<int, 3> occupied_high_{};
   std::array<std::size_t, 3> supers_{};
@@ -355,7 +350,9 @@ void OccupancyMap::Impl::mark(const std::array<int, 3>& v, int span) {
            static_cast<std::size_t>(x >> kSuperBits);
   };
   const auto sub_of = [](int x, int y, int z) {
-    const auto local = [](int c) { return static_cast<std::size_t>((c >> kBlockBits) & (kBlock - 1)); };
+    const auto local = [](int c) {
+      return static_cast<std::size_t>((c >> kBlockBits) & (kBlock - 1));
+    };
     return (local(z) * kBlock + local(y)) * kBlock + local(x);
   };
   if (span >= kSuper) {
@@ -466,8 +463,8 @@ std::pair<int, int> key_range(double low, double high, double factor, double res
   const double k1 = std::floor(high * factor);
   if (k0 < -kKeyOffset || k1 > kKeyOffset - 1) {
     const double range = kKeyOffset * resolution;
-    fail(label + ": lies outside the map's range [" + number_text(-range) + ", " +
-         number_text(range) + ") m at resolution " + number_text(resolution));
+    fail(label + ": lies outside the map's range [" + detail::format_number(-range) + ", " +
+         detail::format_number(range) + ") m at resolution " + detail::format_number(resolution));
   }
   return {static_cast<int>(k0), static_cast<int>(k1)};
 }
@@ -486,8 +483,8 @@ void require_finite(const Vector3d& v, const std::string& what) {
 }
 
 void require_positive(double value, const std::string& what) {
-  if (!std::isfinite(value)) fail(what + ": must be finite, got " + number_text(value));
-  if (!(value > 0.0)) fail(what + ": must be positive, got " + number_text(value));
+  if (!std::isfinite(value)) fail(what + ": must be finite, got " + detail::format_number(value));
+  if (!(value > 0.0)) fail(what + ": must be positive, got " + detail::format_number(value));
 }
 
 octomap::OcTreeKey key_of(int x, int y, int z) {
@@ -504,7 +501,7 @@ OccupancyMap OccupancyMap::from_scene(const Scene& scene) {
   const double res = scene.resolution;
   require_positive(res, "scene.resolution");
   if (!std::isfinite(res * 2.0 * kKeyOffset)) {
-    fail("scene.resolution: too large, got " + number_text(res));
+    fail("scene.resolution: too large, got " + detail::format_number(res));
   }
   const double factor = 1.0 / res;
 
@@ -516,7 +513,7 @@ OccupancyMap OccupancyMap::from_scene(const Scene& scene) {
     visits += span.count();
     if (visits > static_cast<double>(kMaxSceneVoxels)) {
       fail(label + ": the scene's shapes span more than " + std::to_string(kMaxSceneVoxels) +
-           " voxels at resolution " + number_text(res) + "; use a coarser resolution");
+           " voxels at resolution " + detail::format_number(res) + "; use a coarser resolution");
     }
   };
   for (std::size_t i = 0; i < scene.boxes.size(); ++i) {
@@ -528,7 +525,8 @@ OccupancyMap OccupancyMap::from_scene(const Scene& scene) {
     for (int axis = 0; axis < 3; ++axis) {
       if (box.min[axis] > box.max[axis]) {
         fail(label + ".max." + kAxis[axis] + ": must be at least min." + kAxis[axis] + " (" +
-             number_text(box.min[axis]) + "), got " + number_text(box.max[axis]));
+             detail::format_number(box.min[axis]) + "), got " +
+             detail::format_number(box.max[axis]));
       }
     }
     Span3 span;
@@ -542,12 +540,12 @@ OccupancyMap OccupancyMap::from_scene(const Scene& scene) {
     const Cylinder& cylinder = scene.cylinders[i];
     const std::string label = shape_label("cylinders", i, cylinder.name);
     if (!cylinder.centre.allFinite()) {
-      fail(label + ".centre: must be finite, got (" + number_text(cylinder.centre.x()) + ", " +
-           number_text(cylinder.centre.y()) + ")");
+      fail(label + ".centre: must be finite, got (" + detail::format_number(cylinder.centre.x()) +
+           ", " + detail::format_number(cylinder.centre.y()) + ")");
     }
     require_positive(cylinder.radius, label + ".radius");
     if (!std::isfinite(cylinder.base)) {
-      fail(label + ".base: must be finite, got " + number_text(cylinder.base));
+      fail(label + ".base: must be finite, got " + detail::format_number(cylinder.base));
     }
     require_positive(cylinder.height, label + ".height");
     Span3 span;
@@ -555,8 +553,7 @@ OccupancyMap OccupancyMap::from_scene(const Scene& scene) {
                              cylinder.centre.x() + cylinder.radius, factor, res, label);
     span.keys[1] = key_range(cylinder.centre.y() - cylinder.radius,
                              cylinder.centre.y() + cylinder.radius, factor, res, label);
-    span.keys[2] =
-        key_range(cylinder.base, cylinder.base + cylinder.height, factor, res, label);
+    span.keys[2] = key_range(cylinder.base, cylinder.base + cylinder.height, factor, res, label);
     count(span, label);
     cylinder_spans.push_back(span);
   }
@@ -661,7 +658,8 @@ Header parse_header(std::string_view bytes, const std::string& where) {
       header.id = std::string(value);
       have_id = true;
     } else if (key == "size") {
-      const auto [ptr, ec] = std::from_chars(value.data(), value.data() + value.size(), header.size);
+      const auto [ptr, ec] =
+          std::from_chars(value.data(), value.data() + value.size(), header.size);
       if (ec != std::errc{} || ptr != value.data() + value.size() || value.empty()) {
         fail(where + ": header 'size' is not a node count: '" + std::string(value) + "'");
       }
@@ -796,7 +794,7 @@ void OccupancyMap::save(const fs::path& path) const {
   // printed; OctoMap's readers accept it unchanged.
   out << (full ? kFullHeader : kBinaryHeader) << "\n# written by abt::sar::OccupancyMap\n"
       << "id " << written->getTreeType() << "\nsize " << written->calcNumNodes() << "\nres "
-      << number_text(written->getResolution()) << "\ndata\n";
+      << detail::format_number(written->getResolution()) << "\ndata\n";
   if (written->getRoot() != nullptr) {
     if (full) {
       written->writeData(out);
@@ -816,8 +814,10 @@ bool OccupancyMap::collides(const Vector3d& position, double radius) const {
 }
 
 bool OccupancyMap::path_blocked(const Vector3d& from, const Vector3d& to, double radius) const {
-  if (!good_query(from, radius)) [[unlikely]] reject_query(from, radius, "path_blocked", "from");
-  if (!good_query(to, radius)) [[unlikely]] reject_query(to, radius, "path_blocked", "to");
+  if (!good_query(from, radius)) [[unlikely]]
+    reject_query(from, radius, "path_blocked", "from");
+  if (!good_query(to, radius)) [[unlikely]]
+    reject_query(to, radius, "path_blocked", "to");
   return impl_ != nullptr && impl_->path_blocked(from, to, radius);
 }
 

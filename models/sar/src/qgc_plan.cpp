@@ -42,8 +42,9 @@ class PlanReader {
 
     if (auto survey = find_survey_polygon(root)) return *survey;
     if (auto fence = find_inclusion_fence(root)) return *fence;
-    fail("has no polygon: no item of mission.items has complexItemType \"survey\" and "
-         "geoFence.polygons has no inclusion polygon");
+    fail(
+        "has no polygon: no item of mission.items has complexItemType \"survey\" and "
+        "geoFence.polygons has no inclusion polygon");
   }
 
  private:

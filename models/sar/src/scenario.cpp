@@ -6,7 +6,6 @@
 #include <cmath>
 #include <fstream>
 #include <initializer_list>
-#include <iomanip>
 #include <memory>
 #include <numbers>
 #include <optional>
@@ -15,6 +14,7 @@
 #include <utility>
 
 #include "abt/errors.hpp"
+#include "abt/sar/detail/format.hpp"
 #include "abt/sar/qgc_plan.hpp"
 
 namespace abt::sar {
@@ -23,12 +23,6 @@ namespace abt::sar {
 extern const char* const kDefaultScenarioYaml;
 
 namespace {
-
-std::string number(double value) {
-  std::ostringstream text;
-  text << std::setprecision(10) << value;
-  return text.str();
-}
 
 /// A YAML node with where it came from: the file, its line and column, and
 /// the key path from the document's root ("planner.z_min").
@@ -132,7 +126,7 @@ class Field {
   void number_into(std::string_view key, double& out, Check ok, const char* rule) const {
     if (std::optional<Field> child = get(key)) {
       const double value = child->as_number();
-      if (!ok(value)) child->fail(std::string(rule) + ", got " + number(value));
+      if (!ok(value)) child->fail(std::string(rule) + ", got " + detail::format_number(value));
       out = value;
     }
   }
@@ -164,10 +158,10 @@ GeoPoint read_geo(const Field& f, bool with_altitude) {
   p.latitude_deg = lat.as_number();
   p.longitude_deg = lon.as_number();
   if (p.latitude_deg < -90.0 || p.latitude_deg > 90.0) {
-    lat.fail("latitude must be in [-90, 90], got " + number(p.latitude_deg));
+    lat.fail("latitude must be in [-90, 90], got " + detail::format_number(p.latitude_deg));
   }
   if (p.longitude_deg < -180.0 || p.longitude_deg > 180.0) {
-    lon.fail("longitude must be in [-180, 180], got " + number(p.longitude_deg));
+    lon.fail("longitude must be in [-180, 180], got " + detail::format_number(p.longitude_deg));
   }
   if (with_altitude) {
     f.number_into("alt", p.altitude_m, non_negative, "must be >= 0 (above ground)");
@@ -213,8 +207,8 @@ Camera read_camera(const Field& f) {
   if (const std::optional<Field> preset = f.get("preset")) {
     camera = read_camera(*preset);
   } else {
-    for (const char* key : {"sensor_width_mm", "sensor_height_mm", "focal_length_mm",
-                            "width_px", "height_px"}) {
+    for (const char* key :
+         {"sensor_width_mm", "sensor_height_mm", "focal_length_mm", "width_px", "height_px"}) {
       (void)f.at(key);  // a camera without a preset needs all of these
     }
   }
@@ -241,19 +235,19 @@ void read_planner(const Field& f, Scenario& out) {
   f.number_into("z_max", s.z_max, positive, "must be positive");
   if (s.z_min >= s.z_max) {
     const Field bad = f.get("z_min") ? f.at("z_min") : f.at("z_max");
-    bad.fail("planner.z_min must be below planner.z_max, got z_min " + number(s.z_min) +
-             " and z_max " + number(s.z_max));
+    bad.fail("planner.z_min must be below planner.z_max, got z_min " +
+             detail::format_number(s.z_min) + " and z_max " + detail::format_number(s.z_max));
   }
   f.number_into("climb_step", s.climb_step, positive, "must be positive");
   f.number_into("overlap", s.overlap, unit_open, "must be in [0, 1)");
-  f.number_into("threshold", s.threshold, [](double v) { return v > 0.0 && v <= 1.0; },
-                "must be in (0, 1]");
+  f.number_into(
+      "threshold", s.threshold, [](double v) { return v > 0.0 && v <= 1.0; }, "must be in (0, 1]");
   f.number_into("zeta_min", s.zeta_min, unit_open, "must be in [0, 1)");
   if (const std::optional<Field> reading = f.get("confidence_reading")) {
     s.confidence_reading = parse_confidence_reading(reading->as_string(), reading->where());
   }
-  f.number_into("discount", s.discount, [](double v) { return v > 0.0 && v <= 1.0; },
-                "must be in (0, 1]");
+  f.number_into(
+      "discount", s.discount, [](double v) { return v > 0.0 && v <= 1.0; }, "must be in (0, 1]");
   f.number_into("time_step", s.time_step, positive, "must be positive");
   f.number_into("max_time", s.max_time, positive, "must be positive");
   double heading = 0.0;
@@ -265,8 +259,9 @@ void read_planner(const Field& f, Scenario& out) {
   f.number_into("confidence_noise", s.confidence_noise, positive, "must be positive");
   f.number_into("position_bucket", s.position_bucket, positive, "must be positive");
   f.number_into("victim_bucket", s.victim_bucket, positive, "must be positive");
-  f.number_into("confidence_bucket", s.confidence_bucket,
-                [](double v) { return v > 0.0 && v <= 1.0; }, "must be in (0, 1]");
+  f.number_into(
+      "confidence_bucket", s.confidence_bucket, [](double v) { return v > 0.0 && v <= 1.0; },
+      "must be in (0, 1]");
   f.number_into("footprint_cell", out.footprint_cell, positive, "must be positive");
 }
 
@@ -339,8 +334,7 @@ void read_prior(const Field& f, Scenario& out) {
   } else if (out.prior.kind == VictimPrior::Kind::footprint) {
     f.fail("kind footprint needs footprint_at: [x, y, z]");
   }
-  f.number_into("absent_probability", out.prior.absent_probability, unit_open,
-                "must be in [0, 1)");
+  f.number_into("absent_probability", out.prior.absent_probability, unit_open, "must be in [0, 1)");
 }
 
 }  // namespace
@@ -360,8 +354,9 @@ Scenario parse_scenario(std::string_view yaml, std::string_view source,
   }
   const Field doc(root, src, "");
   if (!root.IsMap()) {
-    detail::raise<InvalidArgument>(src + ": a scenario must be a YAML mapping (see "
-                                         "models/sar/scenarios/paper_field_trial.yaml)");
+    detail::raise<InvalidArgument>(src +
+                                   ": a scenario must be a YAML mapping (see "
+                                   "models/sar/scenarios/paper_field_trial.yaml)");
   }
   doc.only_keys({"name", "survey", "home", "start", "camera", "planner", "reward", "obstacles",
                  "victim_prior"});
@@ -372,7 +367,8 @@ Scenario parse_scenario(std::string_view yaml, std::string_view source,
   try {
     read_survey(doc.at("survey"), base, out);
     out.frame = LocalFrame(out.corners.front());
-    for (const GeoPoint& corner : out.corners) out.area.push_back(out.frame.to_local(corner).head<2>());
+    for (const GeoPoint& corner : out.corners)
+      out.area.push_back(out.frame.to_local(corner).head<2>());
     if (const std::optional<Field> home = doc.get("home")) {
       out.home = read_geo(*home, true);
     } else {
@@ -391,8 +387,9 @@ Scenario parse_scenario(std::string_view yaml, std::string_view source,
       start->number_into("z", out.start.z(), any, "");
       if (out.start.z() < out.settings.z_min || out.start.z() > out.settings.z_max) {
         start->fail("z must be within planner.z_min and planner.z_max (" +
-                    number(out.settings.z_min) + ", " + number(out.settings.z_max) + "), got " +
-                    number(out.start.z()));
+                    detail::format_number(out.settings.z_min) + ", " +
+                    detail::format_number(out.settings.z_max) + "), got " +
+                    detail::format_number(out.start.z()));
       }
     }
     if (const std::optional<Field> camera = doc.get("camera")) out.camera = read_camera(*camera);

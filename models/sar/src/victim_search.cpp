@@ -3,14 +3,13 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
-#include <iomanip>
 #include <limits>
-#include <sstream>
 #include <string>
 #include <type_traits>
 #include <utility>
 
 #include "abt/errors.hpp"
+#include "abt/sar/detail/format.hpp"
 
 namespace abt::sar {
 namespace {
@@ -20,12 +19,6 @@ constexpr double kAltitudeSlack = 1e-9;
 
 void require(bool ok, std::string_view where, const char* field, const std::string& what) {
   if (!ok) detail::raise<InvalidArgument>(std::string(where) + "." + field + ": " + what);
-}
-
-std::string number(double value) {
-  std::ostringstream text;
-  text << std::setprecision(10) << value;
-  return text.str();
 }
 
 double gaussian_weight(double difference, double sd) {
@@ -44,36 +37,40 @@ double geometric_sum(double gamma, double n) {
 
 void SearchSettings::validate(std::string_view where) const {
   const auto finite = [](double v) { return std::isfinite(v); };
-  require(finite(z_min) && z_min >= 0.0, where, "z_min", "must be >= 0, got " + number(z_min));
+  require(finite(z_min) && z_min >= 0.0, where, "z_min",
+          "must be >= 0, got " + detail::format_number(z_min));
   require(finite(z_max) && z_max > z_min, where, "z_max",
-          "must be above z_min (" + number(z_min) + "), got " + number(z_max));
+          "must be above z_min (" + detail::format_number(z_min) + "), got " +
+              detail::format_number(z_max));
   require(finite(climb_step) && climb_step > 0.0, where, "climb_step",
-          "must be positive, got " + number(climb_step));
+          "must be positive, got " + detail::format_number(climb_step));
   require(finite(overlap) && overlap >= 0.0 && overlap < 1.0, where, "overlap",
-          "must be in [0, 1), got " + number(overlap));
+          "must be in [0, 1), got " + detail::format_number(overlap));
   require(finite(threshold) && threshold > 0.0 && threshold <= 1.0, where, "threshold",
-          "must be in (0, 1], got " + number(threshold));
+          "must be in (0, 1], got " + detail::format_number(threshold));
   require(finite(discount) && discount > 0.0 && discount <= 1.0, where, "discount",
-          "must be in (0, 1], got " + number(discount));
+          "must be in (0, 1], got " + detail::format_number(discount));
   require(finite(time_step) && time_step > 0.0, where, "time_step",
-          "must be positive, got " + number(time_step));
+          "must be positive, got " + detail::format_number(time_step));
   require(finite(max_time) && max_time > 0.0, where, "max_time",
-          "must be positive, got " + number(max_time));
-  require(finite(yaw), where, "yaw", "must be finite, got " + number(yaw));
+          "must be positive, got " + detail::format_number(max_time));
+  require(finite(yaw), where, "yaw", "must be finite, got " + detail::format_number(yaw));
   require(finite(uav_radius) && uav_radius >= 0.0, where, "uav_radius",
-          "must be >= 0, got " + number(uav_radius));
+          "must be >= 0, got " + detail::format_number(uav_radius));
   require(finite(position_noise) && position_noise >= 0.0, where, "position_noise",
-          "must be >= 0, got " + number(position_noise));
+          "must be >= 0, got " + detail::format_number(position_noise));
   require(finite(victim_position_noise) && victim_position_noise >= 0.0, where,
-          "victim_position_noise", "must be >= 0, got " + number(victim_position_noise));
+          "victim_position_noise",
+          "must be >= 0, got " + detail::format_number(victim_position_noise));
   require(finite(confidence_noise) && confidence_noise > 0.0, where, "confidence_noise",
-          "must be positive, got " + number(confidence_noise));
+          "must be positive, got " + detail::format_number(confidence_noise));
   require(finite(position_bucket) && position_bucket > 0.0, where, "position_bucket",
-          "must be positive, got " + number(position_bucket));
+          "must be positive, got " + detail::format_number(position_bucket));
   require(finite(victim_bucket) && victim_bucket > 0.0, where, "victim_bucket",
-          "must be positive, got " + number(victim_bucket));
-  require(finite(confidence_bucket) && confidence_bucket > 0.0 && confidence_bucket <= 1.0,
-          where, "confidence_bucket", "must be in (0, 1], got " + number(confidence_bucket));
+          "must be positive, got " + detail::format_number(victim_bucket));
+  require(finite(confidence_bucket) && confidence_bucket > 0.0 && confidence_bucket <= 1.0, where,
+          "confidence_bucket",
+          "must be in (0, 1], got " + detail::format_number(confidence_bucket));
   confidence_model().validate(where);
   reward.validate(std::string(where) + ".reward");
 }
@@ -101,7 +98,7 @@ VictimSearchModel::VictimSearchModel(SearchProblem problem) : problem_(std::move
   const VictimPrior& prior = problem_.prior;
   if (!(prior.absent_probability >= 0.0 && prior.absent_probability < 1.0)) {
     detail::raise<InvalidArgument>("prior.absent_probability: must be in [0, 1), got " +
-                                   number(prior.absent_probability));
+                                   detail::format_number(prior.absent_probability));
   }
   if (prior.kind == VictimPrior::Kind::footprint && !prior.footprint_at.allFinite()) {
     detail::raise<InvalidArgument>("prior.footprint_at: must be finite");
@@ -109,12 +106,14 @@ VictimSearchModel::VictimSearchModel(SearchProblem problem) : problem_(std::move
   const Eigen::Vector3d& start = problem_.start;
   if (!start.allFinite()) detail::raise<InvalidArgument>("start: must be finite");
   if (!inside_area(start.head<2>())) {
-    detail::raise<InvalidArgument>("start: (" + number(start.x()) + ", " + number(start.y()) +
+    detail::raise<InvalidArgument>("start: (" + detail::format_number(start.x()) + ", " +
+                                   detail::format_number(start.y()) +
                                    ") is outside the survey area");
   }
   if (start.z() < set.z_min - kAltitudeSlack || start.z() > set.z_max + kAltitudeSlack) {
-    detail::raise<InvalidArgument>("start: altitude " + number(start.z()) + " is outside [" +
-                                   number(set.z_min) + ", " + number(set.z_max) + "]");
+    detail::raise<InvalidArgument>("start: altitude " + detail::format_number(start.z()) +
+                                   " is outside [" + detail::format_number(set.z_min) + ", " +
+                                   detail::format_number(set.z_max) + "]");
   }
   if (problem_.start_steps < 0) {
     detail::raise<InvalidArgument>("start_steps: must be >= 0, got " +
@@ -161,13 +160,24 @@ Eigen::Vector3d VictimSearchModel::displacement(Move a, double z) const {
   const double keep = (1.0 - set.overlap) * z;
   Eigen::Vector2d step_body = Eigen::Vector2d::Zero();
   switch (a) {
-    case Move::up: return {0.0, 0.0, set.climb_step};
-    case Move::down: return {0.0, 0.0, -set.climb_step};
-    case Move::hover: return Eigen::Vector3d::Zero();
-    case Move::forward: step_body.y() = unit_span_.y() * keep; break;
-    case Move::backward: step_body.y() = -unit_span_.y() * keep; break;
-    case Move::right: step_body.x() = unit_span_.x() * keep; break;
-    case Move::left: step_body.x() = -unit_span_.x() * keep; break;
+    case Move::up:
+      return {0.0, 0.0, set.climb_step};
+    case Move::down:
+      return {0.0, 0.0, -set.climb_step};
+    case Move::hover:
+      return Eigen::Vector3d::Zero();
+    case Move::forward:
+      step_body.y() = unit_span_.y() * keep;
+      break;
+    case Move::backward:
+      step_body.y() = -unit_span_.y() * keep;
+      break;
+    case Move::right:
+      step_body.x() = unit_span_.x() * keep;
+      break;
+    case Move::left:
+      step_body.x() = -unit_span_.x() * keep;
+      break;
   }
   const double c = std::cos(set.yaw);
   const double s = std::sin(set.yaw);
@@ -251,7 +261,7 @@ bool VictimSearchModel::is_terminal(const State& s) const {
 }
 
 VictimSearchModel::Observation VictimSearchModel::observe(const State& next, Move a,
-                                                           Rng& rng) const {
+                                                          Rng& rng) const {
   const SearchSettings& set = problem_.settings;
   Observation o;
   o.x = next.x;
@@ -285,8 +295,8 @@ Step<VictimSearchModel::State, VictimSearchModel::Observation> VictimSearchModel
   next.x = target.x();
   next.y = target.y();
   next.z = target.z();
-  next.crashed = !problem_.occupancy.empty() &&
-                 problem_.occupancy.path_blocked(here, target, set.uav_radius);
+  next.crashed =
+      !problem_.occupancy.empty() && problem_.occupancy.path_blocked(here, target, set.uav_radius);
   next = with_detection(next);
 
   RewardInputs in;
@@ -303,9 +313,9 @@ Step<VictimSearchModel::State, VictimSearchModel::Observation> VictimSearchModel
   if (!next.crashed && !next.out_of_region && !next.detected) {
     // Only the exploration branch reads these. Without a victim there is no
     // distance to pay for.
-    in.victim_distance = next.victim_present ? std::abs(next.x - next.victim_x) +
-                                                   std::abs(next.y - next.victim_y)
-                                             : 0.0;
+    in.victim_distance = next.victim_present
+                             ? std::abs(next.x - next.victim_x) + std::abs(next.y - next.victim_y)
+                             : 0.0;
     in.overlap = problem_.seen->overlap(footprint_at(target));
   }
   const double r = reward(set.reward, in);
@@ -494,10 +504,7 @@ std::size_t hash_one(double value) {
 }
 
 template <class T>
-  requires std::is_integral_v<T>
-std::size_t hash_one(T value) {
-  return std::hash<T>{}(value);
-}
+requires std::is_integral_v<T> std::size_t hash_one(T value) { return std::hash<T>{}(value); }
 
 /// One hash of all the members of a model type.
 template <class... T>

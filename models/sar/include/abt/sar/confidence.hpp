@@ -18,6 +18,7 @@
 #include <string_view>
 
 #include "abt/errors.hpp"
+#include "abt/sar/detail/format.hpp"
 
 namespace abt::sar {
 
@@ -64,11 +65,12 @@ struct ConfidenceModel {
     const std::string at(where);
     if (!(std::isfinite(zeta_min) && zeta_min >= 0.0 && zeta_min < 1.0)) {
       detail::raise<InvalidArgument>(at + ".zeta_min: must be in [0, 1), got " +
-                                     std::to_string(zeta_min));
+                                     detail::format_number(zeta_min));
     }
     if (!(std::isfinite(z_min) && std::isfinite(z_max) && z_min >= 0.0 && z_min < z_max)) {
       detail::raise<InvalidArgument>(at + ": needs 0 <= z_min < z_max, got z_min " +
-                                     std::to_string(z_min) + ", z_max " + std::to_string(z_max));
+                                     detail::format_number(z_min) + ", z_max " +
+                                     detail::format_number(z_max));
     }
   }
 };

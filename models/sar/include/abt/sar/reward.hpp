@@ -10,6 +10,7 @@
 #include <string_view>
 
 #include "abt/errors.hpp"
+#include "abt/sar/detail/format.hpp"
 
 namespace abt::sar {
 
@@ -28,8 +29,8 @@ struct RewardConstants {
   void validate(std::string_view where = "reward") const {
     const auto check = [&](double value, const char* field) {
       if (!std::isfinite(value)) {
-        detail::raise<InvalidArgument>(std::string(where) + "." + field +
-                                       ": must be finite, got " + std::to_string(value));
+        detail::raise<InvalidArgument>(std::string(where) + "." + field + ": must be finite, got " +
+                                       detail::format_number(value));
       }
     };
     check(crash, "crash");
@@ -64,15 +65,15 @@ struct RewardInputs {
   if (in.crashed) return k.crash;                // 3
   if (in.out_of_region) return k.out_of_region;  // 5
   if (in.detected) {
-    double r = k.detection;        // 7
-    r += k.detection * lowness;    // 8
+    double r = k.detection;                                                       // 7
+    r += k.detection * lowness;                                                   // 8
     if (in.confidence >= in.threshold && in.action_is_down) r += k.confirmation;  // 9-10
     return r;
   }
-  double r = k.action;                                                           // 12
-  r -= k.detection * lowness;                                                    // 13
+  double r = k.action;                                                                  // 12
+  r -= k.detection * lowness;                                                           // 13
   r -= k.detection * (1.0 - std::pow(0.5, 4.0 * in.victim_distance / in.survey_span));  // 14
-  r += k.overlap * in.overlap;                                                   // 15
+  r += k.overlap * in.overlap;                                                          // 15
   return r;
 }
 

@@ -31,16 +31,16 @@ struct SurveyPattern {
 
 struct Scenario {
   std::string name;
-  std::string source;             ///< the file read, or "<built-in>"
-  std::vector<GeoPoint> corners;  ///< the survey polygon, WGS84; the first anchors the frame
-  LocalFrame frame{GeoPoint{}};   ///< ENU at corners[0]
+  std::string source;                 ///< the file read, or "<built-in>"
+  std::vector<GeoPoint> corners;      ///< the survey polygon, WGS84; the first anchors the frame
+  LocalFrame frame{GeoPoint{}};       ///< ENU at corners[0]
   std::vector<Eigen::Vector2d> area;  ///< the survey polygon in the local frame (m)
   GeoPoint home;                      ///< take-off position (p_u0)
   Eigen::Vector3d start = Eigen::Vector3d::Zero();  ///< where the planner starts, local (m)
   Camera camera = Camera::rgb();
   SearchSettings settings;
-  double footprint_cell = 0.5;  ///< footprint map cell (m)
-  Scene scene;                  ///< obstacle shapes
+  double footprint_cell = 0.5;         ///< footprint map cell (m)
+  Scene scene;                         ///< obstacle shapes
   std::filesystem::path octomap_file;  ///< an OctoMap file used instead of `scene`, if set
   OccupancyMap occupancy;              ///< built from `scene` or read from `octomap_file`
   VictimPrior prior;

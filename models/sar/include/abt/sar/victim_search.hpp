@@ -53,9 +53,8 @@ namespace abt::sar {
 /// (north at yaw 0), right is body +x.
 enum class Move : std::uint8_t { forward, backward, left, right, up, down, hover };
 
-inline constexpr std::array<Move, 7> kMoves = {Move::forward, Move::backward, Move::left,
-                                               Move::right,   Move::up,       Move::down,
-                                               Move::hover};
+inline constexpr std::array<Move, 7> kMoves = {
+    Move::forward, Move::backward, Move::left, Move::right, Move::up, Move::down, Move::hover};
 
 [[nodiscard]] constexpr std::string_view to_string(Move move) {
   constexpr std::array<std::string_view, 7> names = {"forward", "backward", "left", "right",
@@ -71,12 +70,12 @@ struct SearchState {
   double z = 0.0;
   double victim_x = 0.0;  ///< p_v (m); meaningful when victim_present
   double victim_y = 0.0;
-  double confidence = 0.0;  ///< c_v: modelled confidence of the current detection, 0 without one
-  std::int32_t steps = 0;   ///< planner steps since the mission started (t = steps * time_step)
-  bool crashed = false;         ///< f_crash
-  bool out_of_region = false;   ///< f_roi: the last move was refused by the geofence
-  bool detected = false;        ///< f_dct: the victim is inside the footprint
-  bool victim_present = true;   ///< false: the detection being inspected was false
+  double confidence = 0.0;     ///< c_v: modelled confidence of the current detection, 0 without one
+  std::int32_t steps = 0;      ///< planner steps since the mission started (t = steps * time_step)
+  bool crashed = false;        ///< f_crash
+  bool out_of_region = false;  ///< f_roi: the last move was refused by the geofence
+  bool detected = false;       ///< f_dct: the victim is inside the footprint
+  bool victim_present = true;  ///< false: the detection being inspected was false
 
   friend bool operator==(const SearchState&, const SearchState&) = default;
 };
@@ -86,8 +85,8 @@ struct SearchObservation {
   double x = 0.0;  ///< o_pu: the autopilot's position estimate (m)
   double y = 0.0;
   double z = 0.0;
-  bool detected = false;   ///< o_dtc
-  double victim_x = 0.0;   ///< o_pv: the victim's estimated position; 0 without a detection
+  bool detected = false;  ///< o_dtc
+  double victim_x = 0.0;  ///< o_pv: the victim's estimated position; 0 without a detection
   double victim_y = 0.0;
   double confidence = 0.0;      ///< o_zeta in [0, 1]; 0 without a detection
   bool obstacle_ahead = false;  ///< o_obs
@@ -112,17 +111,17 @@ struct SearchObservationKey {
 
 /// The planner's constants (Tab. initial_conds) and this model's own knobs.
 struct SearchSettings {
-  double z_min = 5.25;        ///< minimum altitude (m)
-  double z_max = 16.0;        ///< maximum altitude (m)
-  double climb_step = 2.0;    ///< delta_z (m)
-  double overlap = 0.4;       ///< lambda: frame overlap of a horizontal step, in [0, 1)
-  double threshold = 0.85;    ///< zeta: confirmation confidence
-  double discount = 0.95;     ///< gamma
-  double time_step = 4.0;     ///< Delta t (s)
-  double max_time = 600.0;    ///< t_max (s)
-  double yaw = 0.0;           ///< UAV yaw (rad, counter-clockwise; constant: no heading actions)
-  double uav_radius = 0.35;   ///< collision radius (m): half the X500's 0.41 m frame plus margin
-  double position_noise = 0.1;         ///< sd of the executed move, per axis (m)
+  double z_min = 5.25;          ///< minimum altitude (m)
+  double z_max = 16.0;          ///< maximum altitude (m)
+  double climb_step = 2.0;      ///< delta_z (m)
+  double overlap = 0.4;         ///< lambda: frame overlap of a horizontal step, in [0, 1)
+  double threshold = 0.85;      ///< zeta: confirmation confidence
+  double discount = 0.95;       ///< gamma
+  double time_step = 4.0;       ///< Delta t (s)
+  double max_time = 600.0;      ///< t_max (s)
+  double yaw = 0.0;             ///< UAV yaw (rad, counter-clockwise; constant: no heading actions)
+  double uav_radius = 0.35;     ///< collision radius (m): half the X500's 0.41 m frame plus margin
+  double position_noise = 0.1;  ///< sd of the executed move, per axis (m)
   double victim_position_noise = 0.5;  ///< sd of the victim position estimate, per axis (m)
   double confidence_noise = 0.1;       ///< sd of o_zeta in observation_likelihood
   double position_bucket = 2.0;        ///< observation key: UAV position cell (m)
