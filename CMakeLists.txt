@@ -60,6 +60,8 @@ if(ABT_SANITIZE)
     -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   target_compile_options(abt_sanitize INTERFACE ${_abt_sanitize_flags})
   target_link_options(abt_sanitize INTERFACE ${_abt_sanitize_flags})
+  # The same flags as one command-line string, for the package tests' consumers.
+  string(JOIN " " _abt_sanitize_flags_text ${_abt_sanitize_flags})
 endif()
 
 # ---- components and the project's own parts ----------------------------------

@@ -30,6 +30,13 @@ set(_abt_pkg_options
   "-DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}"
   "-DCMAKE_BUILD_TYPE=$<CONFIG>"
   "-DABT_PACKAGE_COMMON=${_abt_pkg_common}")
+# A sanitized build installs sanitized static libraries (abt::sar), which only
+# a consumer linked with the same runtime can use.
+if(ABT_SANITIZE)
+  list(APPEND _abt_pkg_options
+    "-DCMAKE_CXX_FLAGS=${_abt_sanitize_flags_text}"
+    "-DCMAKE_EXE_LINKER_FLAGS=${_abt_sanitize_flags_text}")
+endif()
 if(CMAKE_CXX_COMPILER_LAUNCHER)
   list(APPEND _abt_pkg_options "-DCMAKE_CXX_COMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}")
 endif()
