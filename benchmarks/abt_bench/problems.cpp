@@ -104,13 +104,15 @@ std::vector<Problem> make_table() {
   // (the built-in scenario, models/sar/scenarios/paper_field_trial.yaml), the
   // victim prior over the whole area as in offboard mode. A run ends at
   // confirmation, a crash, or t_max (600 s = 150 steps of 4 s). UCB constant
-  // 50: the rewards span about -50 to +100 a step. Depth 90 from the current
+  // 150, of the order of the root values (a few hundred: a found victim pays
+  // 25 to 50 a step): at 100 ms a step it found the victim sooner than 50 in a
+  // short sweep (docs/BENCHMARKS.md, SAR). Depth 90 from the current
   // belief (0.95^90 = 1%); leaves take the model's heuristic. The footprint
   // map is the model's own (nothing seen before the run): the mission
   // simulator, not this benchmark, marks what the camera has seen.
   table.push_back(row<sar::VictimSearchModel>(
       ProblemInfo{"sar", "UAV victim search, the paper's SERF field trial", {},
-                  ProblemDefaults{.exploration = 50.0,
+                  ProblemDefaults{.exploration = 150.0,
                                   .max_depth = 90,
                                   .horizon_from_start = false,
                                   .min_particles = 1000,
