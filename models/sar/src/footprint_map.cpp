@@ -17,24 +17,13 @@ namespace {
 
 constexpr double kMaxCells = static_cast<double>(std::size_t{1} << 26);
 
-/// Appended piece by piece: GCC 12 at -O3 warns falsely (-Wrestrict) on
-/// "(" + std::string here.
-std::string point_text(const Eigen::Vector2d& p) {
-  std::string text = "(";
-  text += detail::format_number(p.x());
-  text += ", ";
-  text += detail::format_number(p.y());
-  text += ')';
-  return text;
-}
-
 [[noreturn, gnu::cold, gnu::noinline]] void reject_corners(const Footprint& footprint,
                                                            const char* caller) {
   std::size_t i = 0;
   while (i + 1 < footprint.corners.size() && footprint.corners[i].allFinite()) ++i;
   detail::raise<InvalidArgument>(std::string("FootprintMap::") + caller + ": footprint corner " +
                                  std::to_string(i) +
-                                 " is not finite: " + point_text(footprint.corners[i]));
+                                 " is not finite: " + detail::format_point(footprint.corners[i]));
 }
 
 /// Inline, with the message out of line: overlap() runs in the planner's
@@ -82,7 +71,7 @@ FootprintMap::FootprintMap(std::vector<Eigen::Vector2d> region, double cell_size
   for (std::size_t i = 0; i < region_.size(); ++i) {
     if (!region_[i].allFinite()) {
       detail::raise<InvalidArgument>("FootprintMap: region corner " + std::to_string(i) +
-                                     " is not finite: " + point_text(region_[i]));
+                                     " is not finite: " + detail::format_point(region_[i]));
     }
   }
   if (!std::isfinite(cell_size_) || !(cell_size_ > 0.0)) {

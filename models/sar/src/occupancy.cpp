@@ -53,11 +53,6 @@ using Brick = std::array<std::uint16_t, kBlock * kBlock>;
 /// Brick numbers of 16^3 bricks, at [(z * 16 + y) * 16 + x].
 using BrickTable = std::array<std::uint32_t, kBlock * kBlock * kBlock>;
 
-std::string point_text(const Vector3d& p) {
-  return "(" + detail::format_number(p.x()) + ", " + detail::format_number(p.y()) + ", " +
-         detail::format_number(p.z()) + ")";
-}
-
 [[noreturn]] void fail(const std::string& message) { detail::raise<InvalidArgument>(message); }
 
 int floor_div(int value, int divisor) {
@@ -161,7 +156,7 @@ inline bool good_query(const Vector3d& p, double radius) {
 [[noreturn, gnu::cold, gnu::noinline]] void reject_query(const Vector3d& p, double radius,
                                                          const char* caller, const char* what) {
   if (!p.allFinite()) {
-    fail(std::string("OccupancyMap::") + caller + ": " + what + " is not finite: " + point_text(p));
+    fail(std::string("OccupancyMap::") + caller + ": " + what + " is not finite: " + detail::format_point(p));
   }
   fail(std::string("OccupancyMap::") + caller + ": radius must be finite and non-negative, got " +
        detail::format_number(radius));
@@ -479,7 +474,7 @@ struct Span3 {
 };
 
 void require_finite(const Vector3d& v, const std::string& what) {
-  if (!v.allFinite()) fail(what + ": must be finite, got " + point_text(v));
+  if (!v.allFinite()) fail(what + ": must be finite, got " + detail::format_point(v));
 }
 
 void require_positive(double value, const std::string& what) {

@@ -14,4 +14,18 @@ namespace abt::detail {
   return std::string(buffer, result.ptr);
 }
 
+/// "(x, y)" or "(x, y, z)" of any fixed-size vector (Eigen's included).
+/// Built by appending: GCC 12 at -O3 warns falsely (-Wrestrict) on
+/// "(" + std::string.
+template <class Vector>
+[[nodiscard]] std::string format_point(const Vector& p) {
+  std::string text = "(";
+  for (decltype(p.size()) i = 0; i < p.size(); ++i) {
+    if (i > 0) text += ", ";
+    text += format_number(static_cast<double>(p[i]));
+  }
+  text += ')';
+  return text;
+}
+
 }  // namespace abt::detail
