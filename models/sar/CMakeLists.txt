@@ -21,13 +21,17 @@ configure_file(src/default_scenario.cpp.in
   "${CMAKE_CURRENT_BINARY_DIR}/default_scenario.cpp" @ONLY)
 
 add_library(abt_sar STATIC
+  src/autopilot.cpp
   src/camera.cpp
+  src/detector.cpp
   src/footprint_map.cpp
   src/geodesy.cpp
+  src/lawnmower.cpp
   src/occupancy.cpp
   src/qgc_plan.cpp
   src/scenario.cpp
   src/victim_search.cpp
+  src/world.cpp
   "${CMAKE_CURRENT_BINARY_DIR}/default_scenario.cpp")
 add_library(abt::sar ALIAS abt_sar)
 set_target_properties(abt_sar PROPERTIES
@@ -43,6 +47,21 @@ target_link_libraries(abt_sar
           $<BUILD_INTERFACE:abt_warnings> $<BUILD_INTERFACE:abt_sanitize>)
 target_compile_features(abt_sar PUBLIC cxx_std_20)
 
+# The shipped detector profiles (models/sar/detectors), compiled in the same
+# way, so that DetectorProfile::builtin needs no file.
+foreach(_abt_sar_detector IN ITEMS rgb thermal)
+  set(_abt_sar_detector_file "${CMAKE_CURRENT_SOURCE_DIR}/detectors/${_abt_sar_detector}.yaml")
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${_abt_sar_detector_file}")
+  string(TOUPPER "${_abt_sar_detector}" _abt_sar_detector_upper)
+  file(READ "${_abt_sar_detector_file}" ABT_SAR_${_abt_sar_detector_upper}_DETECTOR)
+  if(ABT_SAR_${_abt_sar_detector_upper}_DETECTOR MATCHES "\\)abt_detector\"")
+    message(FATAL_ERROR "${_abt_sar_detector_file} contains the raw-string delimiter )abt_detector\"")
+  endif()
+endforeach()
+configure_file(src/detector_profiles.cpp.in
+  "${CMAKE_CURRENT_BINARY_DIR}/detector_profiles.cpp" @ONLY)
+target_sources(abt_sar PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/detector_profiles.cpp")
+
 if(ABT_INSTALL)
   if(NOT ABT_INSTALL_CMAKEDIR)
     set(ABT_INSTALL_CMAKEDIR "${CMAKE_INSTALL_LIBDIR}/cmake/abt")
@@ -53,6 +72,11 @@ if(ABT_INSTALL)
     FILES_MATCHING PATTERN "*.hpp")
   install(FILES "${CMAKE_CURRENT_SOURCE_DIR}/scenarios/paper_field_trial.yaml"
     DESTINATION "${CMAKE_INSTALL_DATADIR}/abt/scenarios"
+    COMPONENT abt_development)
+  install(FILES
+    "${CMAKE_CURRENT_SOURCE_DIR}/detectors/rgb.yaml"
+    "${CMAKE_CURRENT_SOURCE_DIR}/detectors/thermal.yaml"
+    DESTINATION "${CMAKE_INSTALL_DATADIR}/abt/detectors"
     COMPONENT abt_development)
   install(TARGETS abt_sar EXPORT abtSarTargets
     ARCHIVE DESTINATION "${CMAKE_INSTALL_LIBDIR}" COMPONENT abt_development)

@@ -13,6 +13,10 @@ abt_add_gtest(NAME abt_sar_tests
     scenario_test.cpp
     victim_search_test.cpp
     conformance_test.cpp
+    world_test.cpp
+    detector_test.cpp
+    autopilot_test.cpp
+    lawnmower_test.cpp
   LIBS abt::sar)
 target_compile_definitions(abt_sar_tests PRIVATE
   ABT_SAR_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
