@@ -24,11 +24,14 @@ add_library(abt_sar STATIC
   src/autopilot.cpp
   src/camera.cpp
   src/detector.cpp
+  src/evaluation.cpp
   src/footprint_map.cpp
   src/geodesy.cpp
   src/lawnmower.cpp
+  src/mission.cpp
   src/occupancy.cpp
   src/qgc_plan.cpp
+  src/report.cpp
   src/scenario.cpp
   src/victim_search.cpp
   src/world.cpp

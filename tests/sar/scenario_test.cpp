@@ -75,6 +75,15 @@ TEST(Scenario, DefaultIsThePapersFieldTrial) {
   ASSERT_EQ(s.scene.boxes.size(), 1U);
   EXPECT_TRUE(s.occupancy.collides({12.0, 44.0, 2.0}, 0.1));
   EXPECT_FALSE(s.occupancy.collides({5.0, 5.0, 10.0}, 0.35));
+  // The simulated world: the victim sites, the car as a look-alike, the wind
+  // of the trials (6 to 24 km/h).
+  EXPECT_EQ(s.world.site("L1").position, Eigen::Vector2d(20.0, 8.0));
+  EXPECT_EQ(s.world.site("L2").position, Eigen::Vector2d(9.0, 45.0));
+  ASSERT_EQ(s.world.look_alikes.size(), 1U);
+  EXPECT_EQ(s.world.look_alikes[0].name, "car");
+  EXPECT_NEAR(s.world.wind.min_speed * 3.6, 6.0, 0.02);
+  EXPECT_NEAR(s.world.wind.max_speed * 3.6, 24.0, 0.02);
+  EXPECT_EQ(s.world.match_radius, 3.0);
 }
 
 TEST(Scenario, BuiltInTextIsTheShippedFile) {
@@ -170,6 +179,18 @@ TEST(Scenario, RejectsBadValuesByKey) {
       {"start: {x: 0, y: 0, z: 16}", "start: {x: -10, y: 0, z: 16}", "outside the survey area"},
       {"{lat: -27.3887138, lon: 152.8727722}", "{lat: -97.0, lon: 152.8727722}",
        "survey.corners[3].lat"},
+      {"{name: L2, position: [9.0, 45.0]}", "{name: L2, position: [9.0, 90.0]}",
+       "world.sites: L2 at (9, 90) is outside the survey area"},
+      {"{name: L2, position: [9.0, 45.0]}", "{name: L1, position: [9.0, 45.0]}",
+       "world.sites[1].name: the site 'L1' is listed twice"},
+      {"{name: L2, position: [9.0, 45.0]}", "{name: L2, where: [9.0, 45.0]}",
+       "world.sites[1].where: unknown key"},
+      {"radius: 2.4}", "radius: -2.4}", "world.look_alikes[0].radius: must be positive"},
+      {"  match_radius: 3.0 ", "  match_radius: 0   ", "world.match_radius: must be positive"},
+      {"wind: {min_speed: 1.67, max_speed: 6.67,", "wind: {min_speed: 9, max_speed: 6.67,",
+       "world.wind.max_speed: must be >= min_speed (9)"},
+      {"gnss: {horizontal_sd: 0.6,", "gnss: {horizontal_sd: -1,",
+       "world.gnss.horizontal_sd: must be >= 0"},
   };
   for (const Case& c : cases) {
     const std::string what = error_of(with_line(c.old_line, c.new_line));

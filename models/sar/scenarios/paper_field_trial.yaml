@@ -84,3 +84,27 @@ victim_prior:
   kind: area             # area: the whole survey (offboard); footprint: one footprint (hybrid)
   # footprint_at: [x, y, z]   the UAV position whose footprint bounds the victim (kind footprint)
   absent_probability: 0  # prior probability that there is no victim
+
+# The simulated world of the mission simulator (sar-mission): the truth that
+# the planner does not see. Not used by the planner model itself.
+world:
+  # Where the victim (the paper's mannequin) lies. The paper shows the two
+  # locations only in photographs (Fig. victim_locations); these positions
+  # are this project's assumptions, placed as the text describes them: L1
+  # in the open, nearer the survey's limits; L2 beside the tree, near the
+  # upper centre, partly hidden by the canopy from some viewpoints.
+  sites:
+    - {name: L1, position: [20.0, 8.0]}
+    - {name: L2, position: [9.0, 45.0]}
+  # Objects the detector takes for a person: the car caused the paper's
+  # false positives. A disc about the car box above.
+  look_alikes:
+    - {name: car, centre: [15.9, 19.25], radius: 2.4}
+  victim: {length: 1.7, width: 0.5}   # an adult lying down, along y
+  match_radius: 3.0      # a report this close to the truth is a true positive (m)
+  # Mean wind drawn per run from the trial's 6 to 24 km/h; gusts push the
+  # UAV and shake the camera (docs/SAR.md explains the numbers).
+  wind: {min_speed: 1.67, max_speed: 6.67, gust_fraction: 0.35, correlation_time: 2.0,
+         push: 0.15, shake_deg: 0.6}
+  # Error of the reported position: an uncorrected single-band GNSS.
+  gnss: {horizontal_sd: 0.6, vertical_sd: 0.4, correlation_time: 30}

@@ -337,6 +337,60 @@ void read_prior(const Field& f, Scenario& out) {
   f.number_into("absent_probability", out.prior.absent_probability, unit_open, "must be in [0, 1)");
 }
 
+void read_world(const Field& f, WorldSettings& w) {
+  f.only_keys({"sites", "look_alikes", "victim", "match_radius", "wind", "gnss"});
+  if (const std::optional<Field> sites = f.get("sites")) {
+    w.sites.clear();
+    for (std::size_t i = 0; i < sites->size(); ++i) {
+      const Field s = sites->item(i);
+      s.only_keys({"name", "position"});
+      VictimSite site{s.at("name").as_string(), s.at("position").as_vector<2>()};
+      for (const VictimSite& other : w.sites) {
+        if (other.name == site.name) s.at("name").fail("the site '" + site.name + "' is listed twice");
+      }
+      w.sites.push_back(std::move(site));
+    }
+  }
+  if (const std::optional<Field> look_alikes = f.get("look_alikes")) {
+    w.look_alikes.clear();
+    for (std::size_t i = 0; i < look_alikes->size(); ++i) {
+      const Field l = look_alikes->item(i);
+      l.only_keys({"name", "centre", "radius"});
+      LookAlike look_alike;
+      look_alike.name = l.get("name") ? l.at("name").as_string() : "look-alike " + std::to_string(i);
+      look_alike.centre = l.at("centre").as_vector<2>();
+      l.number_into("radius", look_alike.radius, positive, "must be positive");
+      w.look_alikes.push_back(std::move(look_alike));
+    }
+  }
+  if (const std::optional<Field> victim = f.get("victim")) {
+    victim->only_keys({"length", "width"});
+    victim->number_into("length", w.victim_length, positive, "must be positive");
+    victim->number_into("width", w.victim_width, positive, "must be positive");
+  }
+  f.number_into("match_radius", w.match_radius, positive, "must be positive");
+  if (const std::optional<Field> wind = f.get("wind")) {
+    wind->only_keys({"min_speed", "max_speed", "gust_fraction", "correlation_time", "push",
+                     "shake_deg"});
+    wind->number_into("min_speed", w.wind.min_speed, non_negative, "must be >= 0");
+    wind->number_into("max_speed", w.wind.max_speed, non_negative, "must be >= 0");
+    if (w.wind.min_speed > w.wind.max_speed) {
+      wind->at("max_speed").fail("must be >= min_speed (" +
+                                 detail::format_number(w.wind.min_speed) + ")");
+    }
+    wind->number_into("gust_fraction", w.wind.gust_fraction, non_negative, "must be >= 0");
+    wind->number_into("correlation_time", w.wind.correlation_time, positive, "must be positive");
+    wind->number_into("push", w.wind.push, non_negative, "must be >= 0");
+    wind->number_into("shake_deg", w.wind.shake_deg, non_negative, "must be >= 0");
+  }
+  if (const std::optional<Field> gnss = f.get("gnss")) {
+    gnss->only_keys({"horizontal_sd", "vertical_sd", "correlation_time"});
+    gnss->number_into("horizontal_sd", w.gnss.horizontal_sd, non_negative, "must be >= 0");
+    gnss->number_into("vertical_sd", w.gnss.vertical_sd, non_negative, "must be >= 0");
+    gnss->number_into("correlation_time", w.gnss.correlation_time, positive, "must be positive");
+  }
+}
+
 }  // namespace
 
 Scenario parse_scenario(std::string_view yaml, std::string_view source,
@@ -359,7 +413,7 @@ Scenario parse_scenario(std::string_view yaml, std::string_view source,
                                    "models/sar/scenarios/paper_field_trial.yaml)");
   }
   doc.only_keys({"name", "survey", "home", "start", "camera", "planner", "reward", "obstacles",
-                 "victim_prior"});
+                 "victim_prior", "world"});
 
   Scenario out;
   out.source = src;
@@ -397,6 +451,15 @@ Scenario parse_scenario(std::string_view yaml, std::string_view source,
       read_obstacles(*obstacles, base, out);
     }
     if (const std::optional<Field> prior = doc.get("victim_prior")) read_prior(*prior, out);
+    if (const std::optional<Field> world = doc.get("world")) read_world(*world, out.world);
+    out.world.validate(src + ": world");
+    for (const VictimSite& site : out.world.sites) {
+      if (!angle_sum_contains(out.area, site.position)) {
+        detail::raise<InvalidArgument>(src + ": world.sites: " + site.name + " at " +
+                                       detail::format_point(site.position) +
+                                       " is outside the survey area");
+      }
+    }
     out.occupancy = out.octomap_file.empty() ? OccupancyMap::from_scene(out.scene)
                                              : OccupancyMap::load(out.octomap_file);
     // The model checks the rest (the start inside the polygon, the map);

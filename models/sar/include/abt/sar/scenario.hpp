@@ -19,6 +19,7 @@
 #include "abt/sar/geodesy.hpp"
 #include "abt/sar/occupancy.hpp"
 #include "abt/sar/victim_search.hpp"
+#include "abt/sar/world.hpp"
 
 namespace abt::sar {
 
@@ -45,6 +46,7 @@ struct Scenario {
   OccupancyMap occupancy;              ///< built from `scene` or read from `octomap_file`
   VictimPrior prior;
   SurveyPattern survey;
+  WorldSettings world;  ///< the simulated world of the mission simulator (`world:`)
 };
 
 /// Reads and checks a scenario file. Relative paths inside it (a `.plan`, an

@@ -1,0 +1,524 @@
+#include "abt/sar/mission.hpp"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <numbers>
+#include <string>
+#include <utility>
+
+#include "abt/errors.hpp"
+#include "abt/random.hpp"
+#include "abt/sar/detail/format.hpp"
+#include "abt/sar/footprint_map.hpp"
+#include "abt/sar/lawnmower.hpp"
+#include "abt/solver.hpp"
+
+namespace abt::sar {
+
+namespace {
+
+constexpr std::array<std::string_view, 3> kModeNames = {"mission", "offboard", "hybrid"};
+
+/// How often the path is sampled into the record (s).
+constexpr double kPathPeriod = 0.5;
+
+void require(bool ok, std::string_view where, const char* field, const std::string& what) {
+  if (!ok) detail::raise<InvalidArgument>(std::string(where) + "." + field + ": " + what);
+}
+
+std::string_view update_name(UpdateStatus status) {
+  switch (status) {
+    case UpdateStatus::ok:
+      return "ok";
+    case UpdateStatus::replenished:
+      return "replenished";
+    case UpdateStatus::short_of_particles:
+      return "short of particles";
+    case UpdateStatus::unseen_observation:
+      return "unseen observation";
+    case UpdateStatus::depleted:
+      return "depleted";
+  }
+  return "?";
+}
+
+double milliseconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+      .count();
+}
+
+/// Everything one mission run changes as simulated time passes: the world,
+/// the UAV, the detector's frames, the seen map and the record.
+class Flight {
+ public:
+  Flight(const Scenario& scenario, const MissionSettings& settings,
+         std::optional<Eigen::Vector2d> victim, std::string site, std::uint64_t seed)
+      : scenario_(scenario),
+        settings_(settings),
+        world_(scenario.world, scenario.occupancy, victim, derive_seed(seed, 1)),
+        detector_(settings.detector, scenario.camera),
+        autopilot_(autopilot_settings(scenario, settings), scenario.start),
+        server_(scenario.camera, scenario.settings.yaw, scenario.settings.zeta_min),
+        seen_(std::make_shared<FootprintMap>(scenario.area, scenario.footprint_cell)) {
+    record_.mode = settings.mode;
+    record_.site = std::move(site);
+    record_.seed = seed;
+    record_.victim = victim;
+    record_.mean_wind = world_.mean_wind_speed();
+    frame_period_ = 1.0 / settings.detector.frame_rate;
+    next_frame_ = frame_period_;
+    sample_path(false);
+  }
+
+  RunRecord run() {
+    switch (settings_.mode) {
+      case FlightMode::mission:
+        fly_survey(false);
+        break;
+      case FlightMode::offboard:
+        fly_offboard();
+        break;
+      case FlightMode::hybrid:
+        fly_survey(true);
+        break;
+    }
+    finish();
+    return std::move(record_);
+  }
+
+ private:
+  static AutopilotSettings autopilot_settings(const Scenario& scenario,
+                                              const MissionSettings& settings) {
+    AutopilotSettings a = settings.autopilot;
+    a.speed = scenario.survey.speed;
+    return a;
+  }
+
+  [[nodiscard]] double time() const { return world_.time(); }
+  [[nodiscard]] Eigen::Vector3d reported() const { return world_.reported(autopilot_.position()); }
+  [[nodiscard]] bool crashed() const { return record_.crashed; }
+
+  /// Advances the simulation by `duration` seconds: wind, UAV, frames.
+  void fly_for(double duration, bool planning) {
+    const double end = time() + duration;
+    while (time() < end - 1e-9 && !crashed()) {
+      const double dt = std::min(settings_.control_period, end - time());
+      tick(dt, planning);
+    }
+  }
+
+  void tick(double dt, bool planning) {
+    // Offboard, the autopilot holds the setpoint in its own (GNSS) estimate
+    // of the position, so the true position is off by the GNSS error.
+    if (planning) autopilot_.hold(commanded_ - world_.gnss_error());
+    world_.advance(dt);
+    autopilot_.advance(dt, world_.disturbance());
+    if (world_.collides(autopilot_.position(), scenario_.settings.uav_radius)) {
+      record_.crashed = true;
+      record_.end_reason = "crashed";
+    }
+    while (next_frame_ <= time() + 1e-9) {
+      take_frame();
+      next_frame_ += frame_period_;
+    }
+    if (time() >= next_path_ - 1e-9) sample_path(planning);
+  }
+
+  void take_frame() {
+    CameraPose truth;
+    truth.position = autopilot_.position();
+    truth.yaw = scenario_.settings.yaw;
+    // The shake's direction turns at random from frame to frame.
+    const double angle = uniform_real(world_.rng(), 0.0, 2.0 * std::numbers::pi);
+    truth.shake_pitch = world_.shake() * std::cos(angle);
+    truth.shake_roll = world_.shake() * std::sin(angle);
+    const Frame frame = detector_.frame(truth, world_);
+    const Eigen::Vector3d at = reported();
+    const std::size_t before = server_.detections().size();
+    server_.add(frame, at);
+    if (settings_.keep_trace || settings_.mode == FlightMode::mission) {
+      const auto& all = server_.detections();
+      record_.detections.insert(record_.detections.end(), all.begin() + static_cast<long>(before),
+                                all.end());
+    }
+    ++record_.frames;
+    if (at.z() > 0.0) seen_->mark_seen(project_footprint(scenario_.camera, at, truth.yaw));
+  }
+
+  void sample_path(bool planning) {
+    if (settings_.keep_trace) record_.path.push_back({time(), autopilot_.position(), planning});
+    next_path_ = time() + kPathPeriod;
+  }
+
+  [[nodiscard]] bool timed_out() const { return time() >= scenario_.settings.max_time - 1e-9; }
+
+  // ---- mission and hybrid: the lawnmower ----
+
+  void fly_survey(bool inspect) {
+    const std::vector<Eigen::Vector3d> waypoints =
+        settings_.survey_waypoints.empty() ? survey_lawnmower(scenario_)
+                                           : settings_.survey_waypoints;
+    autopilot_.follow(waypoints);
+    // A cap on the survey: far more than any plausible flight.
+    const double cap = 10.0 * path_length(waypoints) / scenario_.survey.speed + 600.0;
+    while (!autopilot_.finished() && !crashed() && time() < cap) {
+      server_.clear();
+      tick(settings_.control_period, false);
+      if (!inspect) continue;
+      // Hybrid: the first detection away from the places already inspected
+      // hands the UAV to the planner; the survey then resumes at the leg
+      // it left.
+      for (const DetectionRecord& d : server_.detections()) {
+        if (near_inspected(d.ground)) continue;
+        const std::size_t resume = autopilot_.next_waypoint();
+        inspect_detection(d.ground);
+        if (!crashed()) autopilot_.follow(waypoints, std::min(resume, waypoints.size() - 1));
+        break;
+      }
+    }
+    if (!crashed()) {
+      record_.end_reason = autopilot_.finished() ? "survey complete" : "survey time cap";
+    }
+    if (settings_.mode == FlightMode::mission) report_clusters();
+  }
+
+  [[nodiscard]] bool near_inspected(const Eigen::Vector2d& p) const {
+    for (const InspectionRecord& i : record_.inspections) {
+      if ((i.at - p).norm() <= settings_.cluster_radius) return true;
+    }
+    return false;
+  }
+
+  /// Mission mode: every detection is recorded; detections within the
+  /// cluster radius of a cluster's mean join it, and each cluster with
+  /// enough frames is a reported victim, read when the survey ends.
+  void report_clusters() {
+    struct Cluster {
+      Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+      double score = 0.0;
+      std::size_t frames = 0;
+      [[nodiscard]] Eigen::Vector2d mean() const { return sum / static_cast<double>(frames); }
+    };
+    std::vector<Cluster> clusters;
+    for (const DetectionRecord& d : record_.detections) {
+      Cluster* home = nullptr;
+      for (Cluster& c : clusters) {
+        if ((c.mean() - d.ground).norm() <= settings_.cluster_radius) {
+          home = &c;
+          break;
+        }
+      }
+      if (home == nullptr) home = &clusters.emplace_back();
+      home->sum += d.ground;
+      home->score += d.score;
+      ++home->frames;
+    }
+    for (const Cluster& c : clusters) {
+      if (c.frames < settings_.min_cluster_frames) continue;
+      record_.reports.push_back(
+          {time(), c.mean(), c.score / static_cast<double>(c.frames), c.frames});
+    }
+    if (!settings_.keep_trace) record_.detections.clear();
+  }
+
+  // ---- the planner ----
+
+  /// Runs the planner from the UAV's position with `prior` until it
+  /// confirms (true), discards, times out or crashes.
+  bool plan(const VictimPrior& prior, std::size_t max_steps, bool inspection) {
+    SearchProblem problem = make_problem(scenario_);
+    problem.seen = seen_;
+    problem.prior = prior;
+    problem.start = clamp_into_area(reported());
+    commanded_ = problem.start;
+    problem.settings.max_time =
+        std::min(scenario_.settings.max_time,
+                 static_cast<double>(max_steps) * scenario_.settings.time_step);
+    const PlannerBudget& budget = settings_.planner;
+    SolverOptions options;
+    options.exploration = budget.exploration;
+    options.max_depth = budget.max_depth;
+    options.rollout_depth = budget.max_depth;
+    options.min_particles = budget.particles;
+    options.initial_particles = budget.particles;
+    options.seed = derive_seed(record_.seed, 2 + record_.inspections.size());
+    Solver<VictimSearchModel> solver(VictimSearchModel(std::move(problem)), options);
+
+    auto start = std::chrono::steady_clock::now();
+    (void)solver.improve(budget.boot_wall.count() > 0 ? Budget::wall(budget.boot_wall)
+                                                       : Budget::episodes(budget.boot_episodes));
+    record_.boot_planning_ms = std::max(record_.boot_planning_ms, milliseconds_since(start));
+    // The boot planning runs while the UAV holds its position.
+    fly_for(budget.boot_wall.count() > 0
+                ? std::chrono::duration<double>(budget.boot_wall).count()
+                : scenario_.settings.time_step,
+            true);
+    server_.clear();
+
+    const SearchSettings& set = scenario_.settings;
+    for (std::size_t step = 0; step < max_steps && !crashed() && !timed_out(); ++step) {
+      const Move action = solver.best_action().value_or(Move::hover);
+      // From where the UAV believes it is, kept inside the limits (GNSS error
+      // and wind may put the estimate a little outside).
+      const Eigen::Vector3d from = clamp_into_area(reported());
+      const Eigen::Vector3d target = solver.model().setpoint(from, action);
+      if (target.allFinite()) commanded_ = target;
+      StepRecord rec;
+      rec.step = record_.steps.size();
+      rec.time = time();
+      rec.action = action;
+      fly_for(set.time_step, true);
+      if (crashed()) break;
+      const Eigen::Vector3d at = reported();
+      rec.observation = server_.observe(at, solver.model().obstacle_ahead(at, action));
+      rec.frames = server_.frames();
+      server_.clear();
+      const SearchObservation& o = rec.observation;
+      if (o.detected && o.confidence >= set.threshold) {
+        record_.reports.push_back({time(), {o.victim_x, o.victim_y}, o.confidence, rec.frames});
+        record_.steps.push_back(std::move(rec));
+        return true;
+      }
+      start = std::chrono::steady_clock::now();
+      const UpdateResult update = solver.update(action, o);
+      rec.update = update_name(update.status);
+      if (update.status == UpdateStatus::depleted) {
+        // Nothing the model can explain: plan again from the prior, here.
+        record_.steps.push_back(std::move(rec));
+        return plan(prior, max_steps - step - 1, inspection);
+      }
+      const ImproveResult improved =
+          solver.improve(budget.step_wall.count() > 0 ? Budget::wall(budget.step_wall)
+                                                       : Budget::episodes(budget.step_episodes));
+      rec.planning_ms = milliseconds_since(start);
+      rec.episodes = improved.episodes;
+      rec.particles = update.particles;
+      record_.max_planning_ms = std::max(record_.max_planning_ms, rec.planning_ms);
+      keep_particles(solver, rec);
+      record_.steps.push_back(std::move(rec));
+      if (inspection && absent_share(solver) >= settings_.discard_belief) return false;
+      if (seen_->coverage() >= 1.0) {
+        record_.end_reason = "area covered";
+        return false;
+      }
+    }
+    return false;
+  }
+
+  static double absent_share(const Solver<VictimSearchModel>& solver) {
+    const std::vector<SearchState> particles = solver.root_particles();
+    if (particles.empty()) return 0.0;
+    const auto absent = std::count_if(particles.begin(), particles.end(),
+                                      [](const SearchState& s) { return !s.victim_present; });
+    return static_cast<double>(absent) / static_cast<double>(particles.size());
+  }
+
+  void keep_particles(const Solver<VictimSearchModel>& solver, const StepRecord& rec) {
+    const auto& wanted = settings_.particle_steps;
+    if (std::find(wanted.begin(), wanted.end(), rec.step) == wanted.end()) return;
+    ParticleSnapshot snapshot;
+    snapshot.step = rec.step;
+    snapshot.time = time();
+    snapshot.uav = autopilot_.position();
+    for (const SearchState& s : solver.root_particles()) {
+      if (s.victim_present) {
+        snapshot.victims.emplace_back(s.victim_x, s.victim_y);
+      } else {
+        ++snapshot.absent;
+      }
+    }
+    record_.particles.push_back(std::move(snapshot));
+  }
+
+  /// The planner's model needs a start inside the area and the altitude
+  /// limits; the reported position may stray out by GNSS error or wind.
+  [[nodiscard]] Eigen::Vector3d clamp_into_area(Eigen::Vector3d p) const {
+    const SearchSettings& set = scenario_.settings;
+    p.z() = std::clamp(p.z(), set.z_min, set.z_max);
+    if (angle_sum_contains(scenario_.area, p.head<2>())) return p;
+    // Pull it towards the area's centroid until it is inside.
+    Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+    for (const Eigen::Vector2d& c : scenario_.area) centre += c;
+    centre /= static_cast<double>(scenario_.area.size());
+    Eigen::Vector2d q = p.head<2>();
+    for (int i = 0; i < 64 && !angle_sum_contains(scenario_.area, q); ++i) {
+      q += 0.1 * (centre - q) + 0.05 * (centre - q).normalized();
+    }
+    p.head<2>() = q;
+    return p;
+  }
+
+  void fly_offboard() {
+    VictimPrior prior = scenario_.prior;
+    prior.kind = VictimPrior::Kind::area;
+    const auto max_steps = static_cast<std::size_t>(
+        std::ceil(scenario_.settings.max_time / scenario_.settings.time_step));
+    const bool confirmed = plan(prior, max_steps, false);
+    if (crashed()) return;
+    if (confirmed) {
+      record_.end_reason = "confirmed";
+    } else if (record_.end_reason.empty()) {
+      record_.end_reason = timed_out() ? "t_max" : "planner steps spent";
+    }
+  }
+
+  void inspect_detection(const Eigen::Vector2d& at) {
+    InspectionRecord inspection;
+    inspection.start = time();
+    inspection.at = at;
+    const std::size_t steps_before = record_.steps.size();
+    VictimPrior prior;
+    prior.kind = VictimPrior::Kind::footprint;
+    prior.footprint_at = {at.x(), at.y(), reported().z()};
+    prior.absent_probability = settings_.inspection_absent_probability;
+    // An inspection is one planner run with its own horizon.
+    inspection.confirmed = plan(prior, settings_.max_inspection_steps, true);
+    inspection.end = time();
+    inspection.steps = record_.steps.size() - steps_before;
+    record_.inspections.push_back(inspection);
+    record_.end_reason.clear();
+  }
+
+  void finish() {
+    record_.flight_time = time();
+    record_.distance = autopilot_.distance_flown();
+    const double radius = scenario_.world.match_radius;
+    for (const VictimReport& r : record_.reports) {
+      const bool at_victim = record_.victim && (r.position - *record_.victim).norm() <= radius;
+      if (at_victim) {
+        if (!record_.true_positive) {
+          record_.time_to_locate = r.time;
+        }
+        record_.true_positive = true;
+      } else {
+        record_.false_positive = true;
+      }
+    }
+    record_.false_negative = record_.victim.has_value() && !record_.true_positive;
+  }
+
+  const Scenario& scenario_;
+  const MissionSettings& settings_;
+  SimulatedWorld world_;
+  Detector detector_;
+  Autopilot autopilot_;
+  ObservationServer server_;
+  std::shared_ptr<FootprintMap> seen_;
+  RunRecord record_;
+  Eigen::Vector3d commanded_ = Eigen::Vector3d::Zero();  ///< the planner's setpoint
+  double frame_period_ = 0.1;
+  double next_frame_ = 0.0;
+  double next_path_ = 0.0;
+};
+
+}  // namespace
+
+std::vector<Eigen::Vector3d> survey_lawnmower(const Scenario& scenario) {
+  LawnmowerSettings settings;
+  settings.altitude = scenario.survey.altitude;
+  settings.overlap = scenario.survey.overlap;
+  settings.yaw = scenario.settings.yaw;
+  return lawnmower(scenario.area, scenario.camera, settings, scenario.start.head<2>());
+}
+
+std::string_view to_string(FlightMode mode) { return kModeNames[static_cast<std::size_t>(mode)]; }
+
+FlightMode parse_flight_mode(std::string_view text) {
+  for (std::size_t i = 0; i < kModeNames.size(); ++i) {
+    if (text == kModeNames[i]) return static_cast<FlightMode>(i);
+  }
+  detail::raise<InvalidArgument>("unknown flight mode \"" + std::string(text) +
+                                 "\"; expected mission, offboard or hybrid");
+}
+
+void MissionSettings::validate(std::string_view where) const {
+  detector.validate(std::string(where) + ".detector");
+  autopilot.validate(std::string(where) + ".autopilot");
+  const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  require(positive(control_period), where, "control_period",
+          "must be positive, got " + detail::format_number(control_period));
+  require(inspection_absent_probability >= 0.0 && inspection_absent_probability < 1.0, where,
+          "inspection_absent_probability",
+          "must be in [0, 1), got " + detail::format_number(inspection_absent_probability));
+  require(discard_belief > 0.0 && discard_belief <= 1.0, where, "discard_belief",
+          "must be in (0, 1], got " + detail::format_number(discard_belief));
+  require(max_inspection_steps > 0, where, "max_inspection_steps", "must be at least 1");
+  require(positive(cluster_radius), where, "cluster_radius",
+          "must be positive, got " + detail::format_number(cluster_radius));
+  require(min_cluster_frames > 0, where, "min_cluster_frames", "must be at least 1");
+  require(planner.particles > 0, where, "planner.particles", "must be at least 1");
+  require(planner.max_depth > 0, where, "planner.max_depth", "must be at least 1");
+  require(std::isfinite(planner.exploration) && planner.exploration >= 0.0, where,
+          "planner.exploration",
+          "must be >= 0, got " + detail::format_number(planner.exploration));
+  require(planner.step_episodes > 0 || planner.step_wall.count() > 0, where,
+          "planner.step_episodes", "a step needs an episode or a wall-clock budget");
+  require(planner.boot_episodes > 0 || planner.boot_wall.count() > 0, where,
+          "planner.boot_episodes", "the boot needs an episode or a wall-clock budget");
+}
+
+ObservationServer::ObservationServer(Camera camera, double yaw, double zeta_min)
+    : camera_(std::move(camera)), yaw_(yaw), zeta_min_(zeta_min) {}
+
+void ObservationServer::add(const Frame& frame, const Eigen::Vector3d& reported) {
+  ++frames_;
+  if (frame.detections.empty()) return;
+  CameraPose pose;
+  pose.position = reported;
+  pose.yaw = yaw_;
+  const Detection* best = nullptr;
+  Eigen::Vector2d best_ground = Eigen::Vector2d::Zero();
+  for (const Detection& d : frame.detections) {
+    const std::optional<Eigen::Vector2d> ground = ground_from_image(camera_, pose, d.pixel);
+    if (!ground) continue;
+    detections_.push_back({frame.time, *ground, d.score, d.source});
+    if (best == nullptr || d.score > best->score) {
+      best = &d;
+      best_ground = *ground;
+    }
+  }
+  if (best == nullptr) return;
+  ++positive_;
+  best_sum_ += best_ground;
+}
+
+SearchObservation ObservationServer::observe(const Eigen::Vector3d& reported,
+                                             bool obstacle_ahead) const {
+  SearchObservation o;
+  o.x = reported.x();
+  o.y = reported.y();
+  o.z = reported.z();
+  o.obstacle_ahead = obstacle_ahead;
+  if (frames_ == 0 || positive_ == 0) return o;
+  const double share = static_cast<double>(positive_) / static_cast<double>(frames_);
+  if (share < zeta_min_) return o;
+  o.detected = true;
+  o.confidence = share;
+  const Eigen::Vector2d mean = best_sum_ / static_cast<double>(positive_);
+  o.victim_x = mean.x();
+  o.victim_y = mean.y();
+  return o;
+}
+
+void ObservationServer::clear() {
+  frames_ = 0;
+  positive_ = 0;
+  best_sum_.setZero();
+  detections_.clear();
+}
+
+RunRecord run_mission(const Scenario& scenario, const MissionSettings& settings,
+                      std::optional<Eigen::Vector2d> victim, std::string site,
+                      std::uint64_t seed) {
+  settings.validate();
+  if (victim && !victim->allFinite()) {
+    detail::raise<InvalidArgument>("run_mission: the victim position is not finite");
+  }
+  return Flight(scenario, settings, victim, std::move(site), seed).run();
+}
+
+}  // namespace abt::sar
