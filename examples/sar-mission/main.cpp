@@ -1,0 +1,329 @@
+// sar-mission: simulates the paper's UAV search missions (Sandino et al.
+// 2022) and writes what a rescue team and a researcher read: victim
+// coordinates, the paper's tables and pictures. See docs/SAR.md.
+//
+//   sar-mission run       one mission in one flight mode, with pictures
+//   sar-mission evaluate  Monte Carlo runs per mode and victim site: the tables
+//   sar-mission plan      the mission mode's lawnmower as a QGroundControl .plan
+
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "abt/sar/evaluation.hpp"
+#include "abt/sar/lawnmower.hpp"
+#include "abt/sar/mission.hpp"
+#include "abt/sar/report.hpp"
+#include "abt/sar/scenario.hpp"
+#include "abt_bench/format.hpp"
+#include "abt_bench/progress.hpp"
+
+namespace fs = std::filesystem;
+using namespace abt::sar;
+
+namespace {
+
+/// A bad command line: exit status 2.
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct Options {
+  std::string scenario;
+  std::vector<std::string> modes;
+  std::vector<std::string> sites;
+  std::string detector = "rgb";
+  std::string survey_plan;
+  std::size_t runs = 100;
+  std::uint64_t seed = 1;
+  std::string out = "sar-mission-out";
+  std::size_t step_episodes = PlannerBudget{}.step_episodes;
+  std::size_t boot_episodes = PlannerBudget{}.boot_episodes;
+  double step_wall_ms = 0.0;
+  double boot_wall_ms = 0.0;
+  double exploration = PlannerBudget{}.exploration;
+  std::size_t threads = 0;
+  std::vector<std::size_t> particle_steps;
+  bool no_progress = false;
+};
+
+Scenario load(const Options& o) {
+  Scenario scenario = o.scenario.empty() ? default_scenario() : load_scenario(o.scenario);
+  return scenario;
+}
+
+/// The detector profile and the payload it runs on: `thermal` swaps the
+/// scenario's camera for the thermal one (the paper's second payload).
+DetectorProfile detector_for(const Options& o, Scenario& scenario) {
+  const bool file = o.detector.find('/') != std::string::npos ||
+                    o.detector.ends_with(".yaml") || o.detector.ends_with(".yml");
+  DetectorProfile profile =
+      file ? load_detector_profile(o.detector) : DetectorProfile::builtin(o.detector);
+  if (profile.camera == "thermal") scenario.camera = Camera::thermal();
+  if (profile.camera == "rgb") scenario.camera = Camera::rgb();
+  return profile;
+}
+
+MissionSettings mission_settings(const Options& o, Scenario& scenario) {
+  MissionSettings s;
+  s.detector = detector_for(o, scenario);
+  s.planner.step_episodes = o.step_episodes;
+  s.planner.boot_episodes = o.boot_episodes;
+  s.planner.step_wall = std::chrono::milliseconds(std::llround(o.step_wall_ms));
+  s.planner.boot_wall = std::chrono::milliseconds(std::llround(o.boot_wall_ms));
+  s.planner.exploration = o.exploration;
+  s.particle_steps = o.particle_steps;
+  if (!o.survey_plan.empty()) s.survey_waypoints = read_mission_waypoints(o.survey_plan, scenario.frame);
+  return s;
+}
+
+std::vector<FlightMode> modes_of(const Options& o) {
+  std::vector<FlightMode> modes;
+  for (const std::string& m : o.modes) modes.push_back(parse_flight_mode(m));
+  if (modes.empty()) modes = {FlightMode::mission, FlightMode::offboard, FlightMode::hybrid};
+  return modes;
+}
+
+/// A site name of the scenario, "random", or "x,y" in local metres.
+std::optional<Eigen::Vector2d> victim_at(const Scenario& scenario, const std::string& site) {
+  const auto comma = site.find(',');
+  if (comma != std::string::npos) {
+    try {
+      std::size_t used = 0;
+      const double x = std::stod(site.substr(0, comma), &used);
+      const double y = std::stod(site.substr(comma + 1));
+      if (std::isfinite(x) && std::isfinite(y)) return Eigen::Vector2d{x, y};
+    } catch (const std::exception&) {
+    }
+    throw UsageError("--site " + site + ": expected a site name or x,y in metres");
+  }
+  if (site == "none") return std::nullopt;
+  return scenario.world.site(site).position;
+}
+
+std::ofstream open_out(const fs::path& path) {
+  std::ofstream out(path, std::ios::binary);
+  if (!out) throw std::runtime_error(path.string() + ": cannot write");
+  return out;
+}
+
+template <class Write>
+fs::path write_file(const fs::path& dir, const std::string& name, Write&& write) {
+  const fs::path path = dir / name;
+  std::ofstream out = open_out(path);
+  write(out);
+  out.close();
+  if (!out) throw std::runtime_error(path.string() + ": write failed");
+  return path;
+}
+
+void make_dir(const fs::path& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw std::runtime_error(dir.string() + ": cannot create the folder: " + ec.message());
+}
+
+std::string fmt(double v, int decimals) {
+  return std::isfinite(v) ? abt::bench::format_fixed(v, decimals) : "-";
+}
+
+int run_command(const Options& o) {
+  Scenario scenario = load(o);
+  MissionSettings settings = mission_settings(o, scenario);
+  const std::vector<FlightMode> modes = modes_of(o);
+  if (modes.size() != 1) throw UsageError("run flies one mode: give --mode mission|offboard|hybrid");
+  settings.mode = modes.front();
+  const std::string site = o.sites.empty() ? "L1" : o.sites.front();
+  const std::optional<Eigen::Vector2d> victim =
+      site == kRandomSite ? std::optional(random_victim(scenario, o.seed)) : victim_at(scenario, site);
+  if (settings.particle_steps.empty()) settings.particle_steps = {0, 3, 8, 15};
+  const RunRecord run = run_mission(scenario, settings, victim, site, o.seed);
+
+  const fs::path dir = o.out;
+  make_dir(dir);
+  std::vector<fs::path> written;
+  const std::span<const RunRecord> one(&run, 1);
+  written.push_back(write_file(dir, "map.svg", [&](std::ostream& s) { write_map_svg(s, scenario); }));
+  written.push_back(write_file(dir, "path.svg", [&](std::ostream& s) { write_paths_svg(s, scenario, one); }));
+  for (const ParticleSnapshot& p : run.particles) {
+    written.push_back(write_file(dir, "particles-step" + std::to_string(p.step) + ".svg",
+                                 [&](std::ostream& s) { write_particles_svg(s, scenario, run, p); }));
+  }
+  written.push_back(write_file(dir, "reports.geojson", [&](std::ostream& s) { write_reports_geojson(s, scenario, one); }));
+  written.push_back(write_file(dir, "reports.csv", [&](std::ostream& s) { write_reports_csv(s, scenario, one); }));
+  written.push_back(write_file(dir, "run.json", [&](std::ostream& s) { write_run_json(s, scenario, run); }));
+
+  std::cout << "sar-mission run: " << scenario.name << ", " << to_string(run.mode) << " mode, victim "
+            << site << ", detector " << settings.detector.name << ", seed " << o.seed << "\n";
+  std::cout << "  flight " << fmt(run.flight_time, 1) << " s, " << fmt(run.distance, 1) << " m, "
+            << run.frames << " frames, mean wind " << fmt(run.mean_wind * 3.6, 1) << " km/h; "
+            << run.end_reason << "\n";
+  if (!run.steps.empty()) {
+    std::cout << "  planner: " << run.steps.size() << " steps, " << run.inspections.size()
+              << " inspections, longest step planning " << fmt(run.max_planning_ms, 1) << " ms\n";
+  }
+  for (const VictimReport& r : run.reports) {
+    const GeoPoint g = scenario.frame.to_geodetic({r.position.x(), r.position.y(), 0.0});
+    std::cout << "  victim reported at t = " << fmt(r.time, 1) << " s: lat " << fmt(g.latitude_deg, 7)
+              << ", lon " << fmt(g.longitude_deg, 7) << " (local " << fmt(r.position.x(), 1) << ", "
+              << fmt(r.position.y(), 1) << " m), confidence " << fmt(r.confidence, 2) << "\n";
+  }
+  if (run.reports.empty()) std::cout << "  no victim reported\n";
+  std::cout << "  outcome: " << (run.true_positive ? "true positive" : "no true positive")
+            << (run.false_positive ? ", false positive" : "") << "\n";
+  std::cout << "  wrote:\n";
+  for (const fs::path& p : written) std::cout << "    " << p.string() << "\n";
+  return 0;
+}
+
+int evaluate_command(const Options& o) {
+  Scenario scenario = load(o);
+  const MissionSettings settings = mission_settings(o, scenario);
+  EvaluationPlan plan;
+  plan.modes = modes_of(o);
+  if (!o.sites.empty()) plan.sites = o.sites;
+  plan.runs = o.runs;
+  plan.seed = o.seed;
+  plan.threads = o.threads;
+  const std::size_t total = plan.modes.size() * plan.sites.size() * plan.runs;
+  abt::bench::ProgressBar bar(std::cerr, total, !o.no_progress && abt::bench::stderr_is_terminal());
+  const auto started = std::chrono::steady_clock::now();
+  const Evaluation result =
+      evaluate(scenario, settings, plan, [&](std::size_t done, std::size_t) { bar.update(done); });
+  bar.finish();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+
+  const fs::path dir = o.out;
+  make_dir(dir);
+  const std::string tables = format_tables(result.cells);
+  std::vector<fs::path> written;
+  written.push_back(write_file(dir, "tables.md", [&](std::ostream& s) { s << tables; }));
+  written.push_back(write_file(dir, "reports.geojson", [&](std::ostream& s) { write_reports_geojson(s, scenario, result.runs); }));
+  written.push_back(write_file(dir, "reports.csv", [&](std::ostream& s) { write_reports_csv(s, scenario, result.runs); }));
+  written.push_back(write_file(dir, "runs.jsonl", [&](std::ostream& s) {
+    for (const RunRecord& r : result.runs) {
+      std::ostringstream line;
+      write_run_json(line, scenario, r);
+      std::string text = line.str();
+      std::erase(text, '\n');
+      s << text << '\n';
+    }
+  }));
+  std::size_t first = 0;
+  for (FlightMode mode : plan.modes) {
+    for (const std::string& site : plan.sites) {
+      const std::span<const RunRecord> runs(result.runs.data() + first, plan.runs);
+      first += plan.runs;
+      const std::string stem = std::string(to_string(mode)) + "-" + site;
+      written.push_back(write_file(dir, "heatmap-" + stem + ".svg", [&](std::ostream& s) { write_heatmap_svg(s, scenario, runs); }));
+      written.push_back(write_file(dir, "paths-" + stem + ".svg", [&](std::ostream& s) {
+        write_paths_svg(s, scenario, runs.first(std::min<std::size_t>(runs.size(), 10)));
+      }));
+    }
+  }
+  std::cout << tables << "\n";
+  std::cout << "sar-mission evaluate: " << result.runs.size() << " runs in " << fmt(seconds, 1)
+            << " s (" << (plan.threads == 0 ? std::string("all cores") : std::to_string(plan.threads) + " threads")
+            << "); planning " << settings.planner.step_episodes << " episodes a step\n";
+  std::cout << "  wrote:\n";
+  for (const fs::path& p : written) std::cout << "    " << p.string() << "\n";
+  return 0;
+}
+
+int plan_command(const Options& o) {
+  Scenario scenario = load(o);
+  (void)detector_for(o, scenario);
+  const std::vector<Eigen::Vector3d> waypoints = survey_lawnmower(scenario);
+  fs::path path = o.out;
+  if (path.extension() != ".plan") {
+    make_dir(path);
+    path /= "survey.plan";
+  }
+  write_mission_plan(path, waypoints, scenario.frame, scenario.area, scenario.home,
+                     scenario.survey.speed);
+  std::cout << "sar-mission plan: " << waypoints.size() << " waypoints, "
+            << fmt(path_length(waypoints), 1) << " m at " << fmt(scenario.survey.altitude, 1)
+            << " m, about " << fmt(path_length(waypoints) / scenario.survey.speed, 1) << " s at "
+            << fmt(scenario.survey.speed, 1) << " m/s\n  wrote " << path.string() << "\n";
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"sar-mission: simulated UAV search-and-rescue missions (Sandino et al. 2022) "
+               "in mission, offboard and hybrid flight modes",
+               "sar-mission"};
+  app.require_subcommand(1);
+  Options o;
+  const auto common = [&](CLI::App* cmd) {
+    cmd->add_option("--scenario", o.scenario, "Scenario YAML (default: the built-in paper field trial)")
+        ->type_name("FILE");
+    cmd->add_option("--detector", o.detector,
+                    "Detector profile: rgb (MobileNet SSD), thermal (TinyYoloV2, thermal camera) or a "
+                    "profile YAML")
+        ->capture_default_str();
+    cmd->add_option("--out", o.out, "Output folder")->capture_default_str();
+  };
+  const auto planner = [&](CLI::App* cmd) {
+    cmd->add_option("--mode", o.modes, "Flight mode(s): mission, offboard, hybrid")
+        ->delimiter(',')
+        ->type_name("MODE[,MODE...]");
+    cmd->add_option("--site", o.sites,
+                    "Victim site(s): a scenario site (L1, L2), random, or x,y (run only)")
+        ->type_name("SITE");
+    cmd->add_option("--seed", o.seed, "Seed")->capture_default_str();
+    cmd->add_option("--episodes", o.step_episodes, "Planner episodes per 4 s step")->capture_default_str();
+    cmd->add_option("--boot-episodes", o.boot_episodes, "Planner episodes of the boot planning")
+        ->capture_default_str();
+    cmd->add_option("--step-ms", o.step_wall_ms, "Plan each step against the wall clock (ms) instead");
+    cmd->add_option("--boot-ms", o.boot_wall_ms, "Boot planning against the wall clock (ms) instead");
+    cmd->add_option("--exploration", o.exploration, "UCB exploration constant")->capture_default_str();
+    cmd->add_option("--survey-plan", o.survey_plan,
+                    "Fly the survey of a QGroundControl .plan instead of the generated lawnmower")
+        ->type_name("FILE");
+  };
+  CLI::App* run = app.add_subcommand("run", "One mission, one mode, with pictures");
+  common(run);
+  planner(run);
+  run->add_option("--particles-at", o.particle_steps, "Planner steps to draw the belief at")
+      ->delimiter(',');
+  CLI::App* eval = app.add_subcommand("evaluate", "The paper's tables over N runs per mode and site");
+  common(eval);
+  planner(eval);
+  eval->add_option("--runs", o.runs, "Runs per mode and site")->capture_default_str();
+  eval->add_option("--threads", o.threads, "Worker threads (0: all cores)")->capture_default_str();
+  eval->add_flag("--no-progress", o.no_progress, "No progress bar");
+  CLI::App* plan = app.add_subcommand("plan", "Write the lawnmower survey as a QGroundControl .plan");
+  common(plan);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    if (run->parsed()) {
+      if (o.modes.empty()) o.modes = {"hybrid"};
+      return run_command(o);
+    }
+    if (eval->parsed()) return evaluate_command(o);
+    return plan_command(o);
+  } catch (const UsageError& e) {
+    std::cerr << "sar-mission: error: " << e.what() << '\n';
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "sar-mission: error: " << e.what() << '\n';
+    return 1;
+  }
+}
