@@ -54,19 +54,29 @@ struct Options {
   double exploration = PlannerBudget{}.exploration;
   std::size_t threads = 0;
   std::vector<std::size_t> particle_steps;
+  std::optional<double> threshold;
+  std::optional<std::size_t> inspection_steps;
   bool no_progress = false;
 };
 
 Scenario load(const Options& o) {
   Scenario scenario = o.scenario.empty() ? default_scenario() : load_scenario(o.scenario);
+  if (o.threshold) {
+    if (!(*o.threshold > scenario.settings.zeta_min && *o.threshold <= 1.0)) {
+      throw UsageError("--threshold " + abt::bench::format_number(*o.threshold) +
+                       ": must be above planner.zeta_min (" +
+                       abt::bench::format_number(scenario.settings.zeta_min) + ") and at most 1");
+    }
+    scenario.settings.threshold = *o.threshold;
+  }
   return scenario;
 }
 
 /// The detector profile and the payload it runs on: `thermal` swaps the
 /// scenario's camera for the thermal one (the paper's second payload).
 DetectorProfile detector_for(const Options& o, Scenario& scenario) {
-  const bool file = o.detector.find('/') != std::string::npos ||
-                    o.detector.ends_with(".yaml") || o.detector.ends_with(".yml");
+  const bool file = o.detector.find('/') != std::string::npos || o.detector.ends_with(".yaml") ||
+                    o.detector.ends_with(".yml");
   DetectorProfile profile =
       file ? load_detector_profile(o.detector) : DetectorProfile::builtin(o.detector);
   if (profile.camera == "thermal") scenario.camera = Camera::thermal();
@@ -83,7 +93,9 @@ MissionSettings mission_settings(const Options& o, Scenario& scenario) {
   s.planner.boot_wall = std::chrono::milliseconds(std::llround(o.boot_wall_ms));
   s.planner.exploration = o.exploration;
   s.particle_steps = o.particle_steps;
-  if (!o.survey_plan.empty()) s.survey_waypoints = read_mission_waypoints(o.survey_plan, scenario.frame);
+  if (o.inspection_steps) s.max_inspection_steps = *o.inspection_steps;
+  if (!o.survey_plan.empty())
+    s.survey_waypoints = read_mission_waypoints(o.survey_plan, scenario.frame);
   return s;
 }
 
@@ -141,11 +153,13 @@ int run_command(const Options& o) {
   Scenario scenario = load(o);
   MissionSettings settings = mission_settings(o, scenario);
   const std::vector<FlightMode> modes = modes_of(o);
-  if (modes.size() != 1) throw UsageError("run flies one mode: give --mode mission|offboard|hybrid");
+  if (modes.size() != 1)
+    throw UsageError("run flies one mode: give --mode mission|offboard|hybrid");
   settings.mode = modes.front();
   const std::string site = o.sites.empty() ? "L1" : o.sites.front();
-  const std::optional<Eigen::Vector2d> victim =
-      site == kRandomSite ? std::optional(random_victim(scenario, o.seed)) : victim_at(scenario, site);
+  const std::optional<Eigen::Vector2d> victim = site == kRandomSite
+                                                    ? std::optional(random_victim(scenario, o.seed))
+                                                    : victim_at(scenario, site);
   if (settings.particle_steps.empty()) settings.particle_steps = {0, 3, 8, 15};
   const RunRecord run = run_mission(scenario, settings, victim, site, o.seed);
 
@@ -153,18 +167,25 @@ int run_command(const Options& o) {
   make_dir(dir);
   std::vector<fs::path> written;
   const std::span<const RunRecord> one(&run, 1);
-  written.push_back(write_file(dir, "map.svg", [&](std::ostream& s) { write_map_svg(s, scenario); }));
-  written.push_back(write_file(dir, "path.svg", [&](std::ostream& s) { write_paths_svg(s, scenario, one); }));
+  written.push_back(
+      write_file(dir, "map.svg", [&](std::ostream& s) { write_map_svg(s, scenario); }));
+  written.push_back(
+      write_file(dir, "path.svg", [&](std::ostream& s) { write_paths_svg(s, scenario, one); }));
   for (const ParticleSnapshot& p : run.particles) {
-    written.push_back(write_file(dir, "particles-step" + std::to_string(p.step) + ".svg",
-                                 [&](std::ostream& s) { write_particles_svg(s, scenario, run, p); }));
+    written.push_back(
+        write_file(dir, "particles-step" + std::to_string(p.step) + ".svg",
+                   [&](std::ostream& s) { write_particles_svg(s, scenario, run, p); }));
   }
-  written.push_back(write_file(dir, "reports.geojson", [&](std::ostream& s) { write_reports_geojson(s, scenario, one); }));
-  written.push_back(write_file(dir, "reports.csv", [&](std::ostream& s) { write_reports_csv(s, scenario, one); }));
-  written.push_back(write_file(dir, "run.json", [&](std::ostream& s) { write_run_json(s, scenario, run); }));
+  written.push_back(write_file(dir, "reports.geojson",
+                               [&](std::ostream& s) { write_reports_geojson(s, scenario, one); }));
+  written.push_back(write_file(dir, "reports.csv",
+                               [&](std::ostream& s) { write_reports_csv(s, scenario, one); }));
+  written.push_back(
+      write_file(dir, "run.json", [&](std::ostream& s) { write_run_json(s, scenario, run); }));
 
-  std::cout << "sar-mission run: " << scenario.name << ", " << to_string(run.mode) << " mode, victim "
-            << site << ", detector " << settings.detector.name << ", seed " << o.seed << "\n";
+  std::cout << "sar-mission run: " << scenario.name << ", " << to_string(run.mode)
+            << " mode, victim " << site << ", detector " << settings.detector.name << ", seed "
+            << o.seed << "\n";
   std::cout << "  flight " << fmt(run.flight_time, 1) << " s, " << fmt(run.distance, 1) << " m, "
             << run.frames << " frames, mean wind " << fmt(run.mean_wind * 3.6, 1) << " km/h; "
             << run.end_reason << "\n";
@@ -174,9 +195,10 @@ int run_command(const Options& o) {
   }
   for (const VictimReport& r : run.reports) {
     const GeoPoint g = scenario.frame.to_geodetic({r.position.x(), r.position.y(), 0.0});
-    std::cout << "  victim reported at t = " << fmt(r.time, 1) << " s: lat " << fmt(g.latitude_deg, 7)
-              << ", lon " << fmt(g.longitude_deg, 7) << " (local " << fmt(r.position.x(), 1) << ", "
-              << fmt(r.position.y(), 1) << " m), confidence " << fmt(r.confidence, 2) << "\n";
+    std::cout << "  victim reported at t = " << fmt(r.time, 1) << " s: lat "
+              << fmt(g.latitude_deg, 7) << ", lon " << fmt(g.longitude_deg, 7) << " (local "
+              << fmt(r.position.x(), 1) << ", " << fmt(r.position.y(), 1) << " m), confidence "
+              << fmt(r.confidence, 2) << "\n";
   }
   if (run.reports.empty()) std::cout << "  no victim reported\n";
   std::cout << "  outcome: " << (run.true_positive ? "true positive" : "no true positive")
@@ -209,8 +231,11 @@ int evaluate_command(const Options& o) {
   const std::string tables = format_tables(result.cells);
   std::vector<fs::path> written;
   written.push_back(write_file(dir, "tables.md", [&](std::ostream& s) { s << tables; }));
-  written.push_back(write_file(dir, "reports.geojson", [&](std::ostream& s) { write_reports_geojson(s, scenario, result.runs); }));
-  written.push_back(write_file(dir, "reports.csv", [&](std::ostream& s) { write_reports_csv(s, scenario, result.runs); }));
+  written.push_back(write_file(dir, "reports.geojson", [&](std::ostream& s) {
+    write_reports_geojson(s, scenario, result.runs);
+  }));
+  written.push_back(write_file(
+      dir, "reports.csv", [&](std::ostream& s) { write_reports_csv(s, scenario, result.runs); }));
   written.push_back(write_file(dir, "runs.jsonl", [&](std::ostream& s) {
     for (const RunRecord& r : result.runs) {
       std::ostringstream line;
@@ -226,7 +251,8 @@ int evaluate_command(const Options& o) {
       const std::span<const RunRecord> runs(result.runs.data() + first, plan.runs);
       first += plan.runs;
       const std::string stem = std::string(to_string(mode)) + "-" + site;
-      written.push_back(write_file(dir, "heatmap-" + stem + ".svg", [&](std::ostream& s) { write_heatmap_svg(s, scenario, runs); }));
+      written.push_back(write_file(dir, "heatmap-" + stem + ".svg",
+                                   [&](std::ostream& s) { write_heatmap_svg(s, scenario, runs); }));
       written.push_back(write_file(dir, "paths-" + stem + ".svg", [&](std::ostream& s) {
         write_paths_svg(s, scenario, runs.first(std::min<std::size_t>(runs.size(), 10)));
       }));
@@ -234,7 +260,9 @@ int evaluate_command(const Options& o) {
   }
   std::cout << tables << "\n";
   std::cout << "sar-mission evaluate: " << result.runs.size() << " runs in " << fmt(seconds, 1)
-            << " s (" << (plan.threads == 0 ? std::string("all cores") : std::to_string(plan.threads) + " threads")
+            << " s ("
+            << (plan.threads == 0 ? std::string("all cores")
+                                  : std::to_string(plan.threads) + " threads")
             << "); planning " << settings.planner.step_episodes << " episodes a step\n";
   std::cout << "  wrote:\n";
   for (const fs::path& p : written) std::cout << "    " << p.string() << "\n";
@@ -262,17 +290,20 @@ int plan_command(const Options& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"sar-mission: simulated UAV search-and-rescue missions (Sandino et al. 2022) "
-               "in mission, offboard and hybrid flight modes",
-               "sar-mission"};
+  CLI::App app{
+      "sar-mission: simulated UAV search-and-rescue missions (Sandino et al. 2022) "
+      "in mission, offboard and hybrid flight modes",
+      "sar-mission"};
   app.require_subcommand(1);
   Options o;
   const auto common = [&](CLI::App* cmd) {
-    cmd->add_option("--scenario", o.scenario, "Scenario YAML (default: the built-in paper field trial)")
+    cmd->add_option("--scenario", o.scenario,
+                    "Scenario YAML (default: the built-in paper field trial)")
         ->type_name("FILE");
-    cmd->add_option("--detector", o.detector,
-                    "Detector profile: rgb (MobileNet SSD), thermal (TinyYoloV2, thermal camera) or a "
-                    "profile YAML")
+    cmd->add_option(
+           "--detector", o.detector,
+           "Detector profile: rgb (MobileNet SSD), thermal (TinyYoloV2, thermal camera) or a "
+           "profile YAML")
         ->capture_default_str();
     cmd->add_option("--out", o.out, "Output folder")->capture_default_str();
   };
@@ -280,16 +311,23 @@ int main(int argc, char** argv) {
     cmd->add_option("--mode", o.modes, "Flight mode(s): mission, offboard, hybrid")
         ->delimiter(',')
         ->type_name("MODE[,MODE...]");
-    cmd->add_option("--site", o.sites,
-                    "Victim site(s): a scenario site (L1, L2), random, or x,y (run only)")
-        ->type_name("SITE");
+
     cmd->add_option("--seed", o.seed, "Seed")->capture_default_str();
-    cmd->add_option("--episodes", o.step_episodes, "Planner episodes per 4 s step")->capture_default_str();
+    cmd->add_option("--episodes", o.step_episodes, "Planner episodes per 4 s step")
+        ->capture_default_str();
     cmd->add_option("--boot-episodes", o.boot_episodes, "Planner episodes of the boot planning")
         ->capture_default_str();
-    cmd->add_option("--step-ms", o.step_wall_ms, "Plan each step against the wall clock (ms) instead");
-    cmd->add_option("--boot-ms", o.boot_wall_ms, "Boot planning against the wall clock (ms) instead");
-    cmd->add_option("--exploration", o.exploration, "UCB exploration constant")->capture_default_str();
+    cmd->add_option("--step-ms", o.step_wall_ms,
+                    "Plan each step against the wall clock (ms) instead");
+    cmd->add_option("--boot-ms", o.boot_wall_ms,
+                    "Boot planning against the wall clock (ms) instead");
+    cmd->add_option("--exploration", o.exploration, "UCB exploration constant")
+        ->capture_default_str();
+    cmd->add_option(
+        "--threshold", o.threshold,
+        "Confirmation threshold zeta (default: the scenario's planner.threshold, 0.85)");
+    cmd->add_option("--inspection-steps", o.inspection_steps,
+                    "Hybrid: the most planner steps of one inspection (default 30)");
     cmd->add_option("--survey-plan", o.survey_plan,
                     "Fly the survey of a QGroundControl .plan instead of the generated lawnmower")
         ->type_name("FILE");
@@ -297,15 +335,24 @@ int main(int argc, char** argv) {
   CLI::App* run = app.add_subcommand("run", "One mission, one mode, with pictures");
   common(run);
   planner(run);
+  run->add_option("--site", o.sites,
+                  "Victim site: a scenario site (L1, L2), random, none, or x,y in local metres")
+      ->expected(1)
+      ->type_name("SITE");
   run->add_option("--particles-at", o.particle_steps, "Planner steps to draw the belief at")
       ->delimiter(',');
-  CLI::App* eval = app.add_subcommand("evaluate", "The paper's tables over N runs per mode and site");
+  CLI::App* eval =
+      app.add_subcommand("evaluate", "The paper's tables over N runs per mode and site");
   common(eval);
   planner(eval);
+  eval->add_option("--site", o.sites, "Victim sites: scenario sites (default L1,L2) or random")
+      ->delimiter(',')
+      ->type_name("SITE[,SITE...]");
   eval->add_option("--runs", o.runs, "Runs per mode and site")->capture_default_str();
   eval->add_option("--threads", o.threads, "Worker threads (0: all cores)")->capture_default_str();
   eval->add_flag("--no-progress", o.no_progress, "No progress bar");
-  CLI::App* plan = app.add_subcommand("plan", "Write the lawnmower survey as a QGroundControl .plan");
+  CLI::App* plan =
+      app.add_subcommand("plan", "Write the lawnmower survey as a QGroundControl .plan");
   common(plan);
   try {
     app.parse(argc, argv);

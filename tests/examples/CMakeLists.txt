@@ -4,3 +4,30 @@ if(TARGET abt-quickstart)
   set_tests_properties(examples.quickstart PROPERTIES
     PASS_REGULAR_EXPRESSION "(escaped|fell in the pit), total reward")
 endif()
+
+# sar-mission: each command once, on the built-in scenario, with a small
+# planner budget; the checks are on what it prints and the files it writes.
+if(TARGET sar-mission)
+  set(_sar_out "${CMAKE_CURRENT_BINARY_DIR}/sar-mission")
+  add_test(NAME examples.sar_mission.run
+    COMMAND sar-mission run --mode hybrid --site L1 --seed 2 --episodes 300
+            --boot-episodes 2000 --out "${_sar_out}/run")
+  set_tests_properties(examples.sar_mission.run PROPERTIES
+    PASS_REGULAR_EXPRESSION "hybrid mode, victim L1.*survey complete.*run\\.json")
+  add_test(NAME examples.sar_mission.evaluate
+    COMMAND sar-mission evaluate --runs 2 --mode mission,hybrid --site L1,L2 --episodes 200
+            --boot-episodes 1000 --out "${_sar_out}/evaluate")
+  set_tests_properties(examples.sar_mission.evaluate PROPERTIES
+    PASS_REGULAR_EXPRESSION "\\| mission \\(L1\\) \\| 2 \\|.*\\| hybrid \\(L2\\) \\| 2 \\|.*8 runs in.*heatmap-hybrid-L2\\.svg")
+  add_test(NAME examples.sar_mission.plan
+    COMMAND sar-mission plan --out "${_sar_out}/survey.plan")
+  set_tests_properties(examples.sar_mission.plan PROPERTIES
+    PASS_REGULAR_EXPRESSION "10 waypoints, 330\\.9 m at 16\\.0 m")
+  add_test(NAME examples.sar_mission.bad_mode COMMAND sar-mission run --mode survey)
+  set_tests_properties(examples.sar_mission.bad_mode PROPERTIES
+    PASS_REGULAR_EXPRESSION "unknown flight mode \"survey\"")
+  add_test(NAME examples.sar_mission.bad_scenario
+    COMMAND sar-mission run --scenario "${_sar_out}/missing.yaml")
+  set_tests_properties(examples.sar_mission.bad_scenario PROPERTIES
+    PASS_REGULAR_EXPRESSION "missing\\.yaml: cannot open the scenario file")
+endif()

@@ -31,8 +31,8 @@ frame_rate: 15.75
 # 154 x 36 px.
 #  - 16 m: 0.3175 and 10 m: 0.8333, the paper's figures.
 #  - below 10 m the gain levels off at 0.90, lower than the RGB ceiling:
-#    TinyYoloV2 is the smaller network (57.1 % mAP on VOC 2007, against the
-#    72.7 % the paper gives for its MobileNet SSD). The 2.41 m long footprint
+#    TinyYoloV2 is the smaller, less accurate network (an assumption: the
+#    paper gives no accuracy for its thermal model). The 2.41 m long footprint
 #    at z_min still holds the whole body.
 #  - above 16 m recall falls more slowly than the RGB detector's, as the
 #    training images reach 40 m: 0.10 at 24 m, none at 40 m (38 x 9 px).

@@ -98,7 +98,8 @@ Eigen::Vector2d random_victim(const Scenario& scenario, std::uint64_t seed) {
   for (int i = 0; i < (1 << 20); ++i) {
     const Eigen::Vector2d p{uniform_real(rng, low.x(), high.x()),
                             uniform_real(rng, low.y(), high.y())};
-    if (angle_sum_contains(scenario.area, p) && !scenario.occupancy.collides({p.x(), p.y(), 0.1}, 0.3)) {
+    if (angle_sum_contains(scenario.area, p) &&
+        !scenario.occupancy.collides({p.x(), p.y(), 0.1}, 0.3)) {
       return p;
     }
   }
@@ -142,8 +143,9 @@ Evaluation evaluate(const Scenario& scenario, const MissionSettings& settings,
         const std::string& site = plan.sites[job.site];
         const std::uint64_t seed = run_seed(plan.seed, job.site, job.run);
         const std::optional<Eigen::Vector2d> victim =
-            site == kRandomSite ? std::optional<Eigen::Vector2d>(random_victim(scenario, seed))
-                                : std::optional<Eigen::Vector2d>(scenario.world.site(site).position);
+            site == kRandomSite
+                ? std::optional<Eigen::Vector2d>(random_victim(scenario, seed))
+                : std::optional<Eigen::Vector2d>(scenario.world.site(site).position);
         MissionSettings s = settings;
         s.mode = job.mode;
         out.runs[i] = run_mission(scenario, s, victim, site, seed);

@@ -23,6 +23,9 @@ namespace {
 
 constexpr std::array<std::string_view, 3> kModeNames = {"mission", "offboard", "hybrid"};
 
+/// Rejection-sampling attempts per missing particle in an update.
+constexpr std::size_t kReplenishAttempts = 10;
+
 /// How often the path is sampled into the record (s).
 constexpr double kPathPeriod = 0.5;
 
@@ -159,9 +162,9 @@ class Flight {
   // ---- mission and hybrid: the lawnmower ----
 
   void fly_survey(bool inspect) {
-    const std::vector<Eigen::Vector3d> waypoints =
-        settings_.survey_waypoints.empty() ? survey_lawnmower(scenario_)
-                                           : settings_.survey_waypoints;
+    const std::vector<Eigen::Vector3d> waypoints = settings_.survey_waypoints.empty()
+                                                       ? survey_lawnmower(scenario_)
+                                                       : settings_.survey_waypoints;
     autopilot_.follow(waypoints);
     // A cap on the survey: far more than any plausible flight.
     const double cap = 10.0 * path_length(waypoints) / scenario_.survey.speed + 600.0;
@@ -235,9 +238,8 @@ class Flight {
     problem.prior = prior;
     problem.start = clamp_into_area(reported());
     commanded_ = problem.start;
-    problem.settings.max_time =
-        std::min(scenario_.settings.max_time,
-                 static_cast<double>(max_steps) * scenario_.settings.time_step);
+    problem.settings.max_time = std::min(
+        scenario_.settings.max_time, static_cast<double>(max_steps) * scenario_.settings.time_step);
     const PlannerBudget& budget = settings_.planner;
     SolverOptions options;
     options.exploration = budget.exploration;
@@ -245,17 +247,20 @@ class Flight {
     options.rollout_depth = budget.max_depth;
     options.min_particles = budget.particles;
     options.initial_particles = budget.particles;
+    // An unexpected observation is common (measured against modelled
+    // confidence); few rejection attempts keep its update short, and the
+    // model's particle generation fills the rest.
+    options.replenish_attempts_per_particle = kReplenishAttempts;
     options.seed = derive_seed(record_.seed, 2 + record_.inspections.size());
     Solver<VictimSearchModel> solver(VictimSearchModel(std::move(problem)), options);
 
     auto start = std::chrono::steady_clock::now();
     (void)solver.improve(budget.boot_wall.count() > 0 ? Budget::wall(budget.boot_wall)
-                                                       : Budget::episodes(budget.boot_episodes));
+                                                      : Budget::episodes(budget.boot_episodes));
     record_.boot_planning_ms = std::max(record_.boot_planning_ms, milliseconds_since(start));
     // The boot planning runs while the UAV holds its position.
-    fly_for(budget.boot_wall.count() > 0
-                ? std::chrono::duration<double>(budget.boot_wall).count()
-                : scenario_.settings.time_step,
+    fly_for(budget.boot_wall.count() > 0 ? std::chrono::duration<double>(budget.boot_wall).count()
+                                         : scenario_.settings.time_step,
             true);
     server_.clear();
 
@@ -291,9 +296,17 @@ class Flight {
         record_.steps.push_back(std::move(rec));
         return plan(prior, max_steps - step - 1, inspection);
       }
-      const ImproveResult improved =
-          solver.improve(budget.step_wall.count() > 0 ? Budget::wall(budget.step_wall)
-                                                       : Budget::episodes(budget.step_episodes));
+      rec.update_ms = milliseconds_since(start);
+      // Against the wall clock the step's deadline covers the update too:
+      // planning gets what the update left of it (and nothing if it took all).
+      ImproveResult improved;
+      if (budget.step_wall.count() == 0) {
+        improved = solver.improve(Budget::episodes(budget.step_episodes));
+      } else {
+        const auto left = budget.step_wall - std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                                 std::chrono::steady_clock::now() - start);
+        if (left.count() > 0) improved = solver.improve(Budget::wall(left));
+      }
       rec.planning_ms = milliseconds_since(start);
       rec.episodes = improved.episodes;
       rec.particles = update.particles;
@@ -453,8 +466,7 @@ void MissionSettings::validate(std::string_view where) const {
   require(planner.particles > 0, where, "planner.particles", "must be at least 1");
   require(planner.max_depth > 0, where, "planner.max_depth", "must be at least 1");
   require(std::isfinite(planner.exploration) && planner.exploration >= 0.0, where,
-          "planner.exploration",
-          "must be >= 0, got " + detail::format_number(planner.exploration));
+          "planner.exploration", "must be >= 0, got " + detail::format_number(planner.exploration));
   require(planner.step_episodes > 0 || planner.step_wall.count() > 0, where,
           "planner.step_episodes", "a step needs an episode or a wall-clock budget");
   require(planner.boot_episodes > 0 || planner.boot_wall.count() > 0, where,
@@ -512,8 +524,7 @@ void ObservationServer::clear() {
 }
 
 RunRecord run_mission(const Scenario& scenario, const MissionSettings& settings,
-                      std::optional<Eigen::Vector2d> victim, std::string site,
-                      std::uint64_t seed) {
+                      std::optional<Eigen::Vector2d> victim, std::string site, std::uint64_t seed) {
   settings.validate();
   if (victim && !victim->allFinite()) {
     detail::raise<InvalidArgument>("run_mission: the victim position is not finite");

@@ -836,6 +836,7 @@ void write_run_json(std::ostream& out, const Scenario& scenario, const RunRecord
                        {"obstacle_ahead", o.obstacle_ahead}}},
                      {"frames", s.frames},
                      {"planning_ms", s.planning_ms},
+                     {"update_ms", s.update_ms},
                      {"episodes", s.episodes},
                      {"particles", s.particles},
                      {"update", s.update}});
@@ -865,6 +866,7 @@ void write_run_json(std::ostream& out, const Scenario& scenario, const RunRecord
         {"false_negative", run.false_negative},
         {"time_to_locate", run.time_to_locate ? Json(*run.time_to_locate) : Json(nullptr)}}},
       {"max_planning_ms", run.max_planning_ms},
+      {"boot_planning_ms", run.boot_planning_ms},
       {"frames", run.frames},
       {"reports", std::move(reports)},
       {"inspections", std::move(inspections)},

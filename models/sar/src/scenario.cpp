@@ -346,7 +346,8 @@ void read_world(const Field& f, WorldSettings& w) {
       s.only_keys({"name", "position"});
       VictimSite site{s.at("name").as_string(), s.at("position").as_vector<2>()};
       for (const VictimSite& other : w.sites) {
-        if (other.name == site.name) s.at("name").fail("the site '" + site.name + "' is listed twice");
+        if (other.name == site.name)
+          s.at("name").fail("the site '" + site.name + "' is listed twice");
       }
       w.sites.push_back(std::move(site));
     }
@@ -357,7 +358,8 @@ void read_world(const Field& f, WorldSettings& w) {
       const Field l = look_alikes->item(i);
       l.only_keys({"name", "centre", "radius"});
       LookAlike look_alike;
-      look_alike.name = l.get("name") ? l.at("name").as_string() : "look-alike " + std::to_string(i);
+      look_alike.name =
+          l.get("name") ? l.at("name").as_string() : "look-alike " + std::to_string(i);
       look_alike.centre = l.at("centre").as_vector<2>();
       l.number_into("radius", look_alike.radius, positive, "must be positive");
       w.look_alikes.push_back(std::move(look_alike));
@@ -370,13 +372,13 @@ void read_world(const Field& f, WorldSettings& w) {
   }
   f.number_into("match_radius", w.match_radius, positive, "must be positive");
   if (const std::optional<Field> wind = f.get("wind")) {
-    wind->only_keys({"min_speed", "max_speed", "gust_fraction", "correlation_time", "push",
-                     "shake_deg"});
+    wind->only_keys(
+        {"min_speed", "max_speed", "gust_fraction", "correlation_time", "push", "shake_deg"});
     wind->number_into("min_speed", w.wind.min_speed, non_negative, "must be >= 0");
     wind->number_into("max_speed", w.wind.max_speed, non_negative, "must be >= 0");
     if (w.wind.min_speed > w.wind.max_speed) {
-      wind->at("max_speed").fail("must be >= min_speed (" +
-                                 detail::format_number(w.wind.min_speed) + ")");
+      wind->at("max_speed")
+          .fail("must be >= min_speed (" + detail::format_number(w.wind.min_speed) + ")");
     }
     wind->number_into("gust_fraction", w.wind.gust_fraction, non_negative, "must be >= 0");
     wind->number_into("correlation_time", w.wind.correlation_time, positive, "must be positive");

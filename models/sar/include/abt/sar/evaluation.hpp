@@ -12,8 +12,8 @@
 #include <functional>
 #include <optional>
 #include <span>
-#include <string_view>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "abt/sar/mission.hpp"
@@ -25,16 +25,16 @@ struct EvaluationCell {
   FlightMode mode = FlightMode::mission;
   std::string site;
   std::size_t runs = 0;
-  double true_positive = 0.0;   ///< share of runs, in [0, 1]
+  double true_positive = 0.0;  ///< share of runs, in [0, 1]
   double false_positive = 0.0;
   double false_negative = 0.0;
-  std::size_t located = 0;      ///< runs with a time to locate
-  double mean_time = 0.0;       ///< s, over the located runs (NaN if none)
-  double sd_time = 0.0;         ///< sample SD (NaN with fewer than 2)
+  std::size_t located = 0;  ///< runs with a time to locate
+  double mean_time = 0.0;   ///< s, over the located runs (NaN if none)
+  double sd_time = 0.0;     ///< sample SD (NaN with fewer than 2)
   double se_time = 0.0;
   double mean_flight_time = 0.0;  ///< s, over all runs
   double mean_inspections = 0.0;
-  double max_planning_ms = 0.0;   ///< the longest planning step of all runs
+  double max_planning_ms = 0.0;  ///< the longest planning step of all runs
   std::size_t crashes = 0;
 };
 

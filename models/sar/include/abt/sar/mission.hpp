@@ -44,15 +44,16 @@ enum class FlightMode : std::uint8_t { mission, offboard, hybrid };
 
 /// How much the planner plans. With the wall-clock fields zero, planning is
 /// counted in episodes (reproducible: the evaluation's setting); with them
-/// set, it plans against the wall clock as onboard.
+/// set, it plans against the wall clock as onboard, and a step's wall time
+/// covers the belief update as well as the planning after it.
 struct PlannerBudget {
   std::size_t boot_episodes = 20000;  ///< before the first action (the paper's 4 s boot)
   std::size_t step_episodes = 2000;   ///< per time step
   std::chrono::milliseconds boot_wall{0};
   std::chrono::milliseconds step_wall{0};
-  double exploration = 150.0;     ///< UCB constant
-  std::size_t particles = 1000;   ///< initial and minimum particles
-  std::size_t max_depth = 40;     ///< planning horizon (steps)
+  double exploration = 150.0;    ///< UCB constant
+  std::size_t particles = 1000;  ///< initial and minimum particles
+  std::size_t max_depth = 40;    ///< planning horizon (steps)
 };
 
 struct MissionSettings {
@@ -137,10 +138,11 @@ struct StepRecord {
   Move action = Move::hover;
   SearchObservation observation;  ///< what the observation server made of the step
   std::size_t frames = 0;         ///< frames the observation aggregates
-  double planning_ms = 0.0;       ///< wall time of improve() for this step (ms)
+  double planning_ms = 0.0;       ///< wall time of the update and improve() for this step (ms)
+  double update_ms = 0.0;         ///< of which the belief update (ms)
   std::size_t episodes = 0;
-  std::size_t particles = 0;      ///< root particles after the update
-  std::string update;             ///< the update's status
+  std::size_t particles = 0;  ///< root particles after the update
+  std::string update;         ///< the update's status
 };
 
 /// The victim part of the belief at one step (for pictures).
@@ -184,9 +186,9 @@ struct RunRecord {
   std::vector<DetectionRecord> detections;
   std::vector<StepRecord> steps;
   std::vector<ParticleSnapshot> particles;
-  double max_planning_ms = 0.0;  ///< the longest planning of a step (update and improve)
-  double boot_planning_ms = 0.0; ///< the longest boot planning of the run
-  std::size_t frames = 0;        ///< frames processed
+  double max_planning_ms = 0.0;   ///< the longest planning of a step (update and improve)
+  double boot_planning_ms = 0.0;  ///< the longest boot planning of the run
+  std::size_t frames = 0;         ///< frames processed
   // The paper's outcome (Sec. results): a report within the match radius of
   // the truth is a true positive; a report elsewhere a false positive; no
   // report at the truth a false negative.
@@ -206,7 +208,7 @@ struct RunRecord {
 /// names it in the record. Throws abt::InvalidArgument for invalid settings.
 /// The world (sites, look-alikes, wind, GNSS) is the scenario's.
 [[nodiscard]] RunRecord run_mission(const Scenario& scenario, const MissionSettings& settings,
-                                    std::optional<Eigen::Vector2d> victim,
-                                    std::string site, std::uint64_t seed);
+                                    std::optional<Eigen::Vector2d> victim, std::string site,
+                                    std::uint64_t seed);
 
 }  // namespace abt::sar
