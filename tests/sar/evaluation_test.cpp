@@ -96,8 +96,8 @@ TEST(Evaluation, ResultsDoNotDependOnThreads) {
   plan.seed = 4;
   plan.threads = 1;
   std::size_t calls = 0;
-  const abt::sar::Evaluation one = abt::sar::evaluate(
-      scenario, quick(), plan, [&](std::size_t done, std::size_t total) {
+  const abt::sar::Evaluation one =
+      abt::sar::evaluate(scenario, quick(), plan, [&](std::size_t done, std::size_t total) {
         ++calls;
         EXPECT_EQ(total, 8u);
         EXPECT_LE(done, total);

@@ -125,9 +125,11 @@ TEST(Mission, SameSeedSameMission) {
     const RunRecord a = abt::sar::run_mission(trial(), s, victim, "L2", 11);
     const RunRecord b = abt::sar::run_mission(trial(), s, victim, "L2", 11);
     ASSERT_EQ(a.path.size(), b.path.size());
-    for (std::size_t i = 0; i < a.path.size(); ++i) EXPECT_EQ(a.path[i].position, b.path[i].position);
+    for (std::size_t i = 0; i < a.path.size(); ++i)
+      EXPECT_EQ(a.path[i].position, b.path[i].position);
     ASSERT_EQ(a.steps.size(), b.steps.size());
-    for (std::size_t i = 0; i < a.steps.size(); ++i) EXPECT_EQ(a.steps[i].action, b.steps[i].action);
+    for (std::size_t i = 0; i < a.steps.size(); ++i)
+      EXPECT_EQ(a.steps[i].action, b.steps[i].action);
     EXPECT_EQ(a.reports.size(), b.reports.size());
     EXPECT_EQ(a.true_positive, b.true_positive);
     EXPECT_EQ(a.flight_time, b.flight_time);
@@ -138,8 +140,8 @@ TEST(Mission, PlannerModesStayInsideTheAreaAndAltitudeLimits) {
   const Scenario& s = trial();
   for (FlightMode mode : {FlightMode::offboard, FlightMode::hybrid}) {
     for (std::uint64_t seed : {1u, 2u}) {
-      const RunRecord run = abt::sar::run_mission(s, quick(mode), s.world.site("L1").position,
-                                                  "L1", seed);
+      const RunRecord run =
+          abt::sar::run_mission(s, quick(mode), s.world.site("L1").position, "L1", seed);
       EXPECT_FALSE(run.crashed);
       EXPECT_LE(run.flight_time, s.settings.max_time + 400.0);
       for (const abt::sar::PathSample& p : run.path) {
@@ -231,18 +233,21 @@ TEST(Mission, FliesASurveyFromAPlan) {
 TEST(Mission, BadSettingsAreNamed) {
   MissionSettings s = quick(FlightMode::hybrid);
   s.cluster_radius = -1.0;
-  EXPECT_NE(error_of([&] { (void)abt::sar::run_mission(trial(), s, std::nullopt, "x", 1); })
-                .find("mission.cluster_radius"),
+  EXPECT_NE(error_of([&] {
+              (void)abt::sar::run_mission(trial(), s, std::nullopt, "x", 1);
+            }).find("mission.cluster_radius"),
             std::string::npos);
   s = quick(FlightMode::hybrid);
   s.inspection_absent_probability = 1.0;
-  EXPECT_NE(error_of([&] { (void)abt::sar::run_mission(trial(), s, std::nullopt, "x", 1); })
-                .find("inspection_absent_probability"),
+  EXPECT_NE(error_of([&] {
+              (void)abt::sar::run_mission(trial(), s, std::nullopt, "x", 1);
+            }).find("inspection_absent_probability"),
             std::string::npos);
   s = quick(FlightMode::hybrid);
   s.planner.step_episodes = 0;
-  EXPECT_NE(error_of([&] { (void)abt::sar::run_mission(trial(), s, std::nullopt, "x", 1); })
-                .find("step_episodes"),
+  EXPECT_NE(error_of([&] {
+              (void)abt::sar::run_mission(trial(), s, std::nullopt, "x", 1);
+            }).find("step_episodes"),
             std::string::npos);
   EXPECT_NE(error_of([&] {
               (void)abt::sar::run_mission(trial(), quick(FlightMode::mission),
