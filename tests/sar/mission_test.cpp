@@ -230,6 +230,24 @@ TEST(Mission, FliesASurveyFromAPlan) {
   EXPECT_NEAR(run.path.back().position.y(), 40.0, 1.5);
 }
 
+TEST(Mission, ACrashEndsTheMission) {
+  // A 20 m mast on the first leg of the survey: the UAV hits it and the
+  // mission ends there, reported as a crash.
+  Scenario s = trial();
+  abt::sar::Box mast;
+  mast.name = "mast";
+  mast.min = {1.5, 20.0, 0.0};
+  mast.max = {3.0, 21.5, 20.0};
+  s.scene.boxes.push_back(mast);
+  s.occupancy = abt::sar::OccupancyMap::from_scene(s.scene);
+  const RunRecord run =
+      abt::sar::run_mission(s, quick(FlightMode::mission), std::nullopt, "none", 1);
+  EXPECT_TRUE(run.crashed);
+  EXPECT_EQ(run.end_reason, "crashed");
+  EXPECT_LT(run.flight_time, 20.0);
+  EXPECT_NEAR(run.path.back().position.y(), 20.0, 1.5);
+}
+
 TEST(Mission, BadSettingsAreNamed) {
   MissionSettings s = quick(FlightMode::hybrid);
   s.cluster_radius = -1.0;

@@ -393,7 +393,8 @@ class Flight {
     inspection.end = time();
     inspection.steps = record_.steps.size() - steps_before;
     record_.inspections.push_back(inspection);
-    record_.end_reason.clear();
+    // The survey goes on (and sets the reason it ends) unless the UAV crashed.
+    if (!crashed()) record_.end_reason.clear();
   }
 
   void finish() {
