@@ -35,6 +35,7 @@ add_library(abt_sar STATIC
   src/scenario.cpp
   src/victim_search.cpp
   src/world.cpp
+  src/yaml_field.cpp
   "${CMAKE_CURRENT_BINARY_DIR}/default_scenario.cpp")
 add_library(abt::sar ALIAS abt_sar)
 set_target_properties(abt_sar PROPERTIES

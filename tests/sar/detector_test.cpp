@@ -368,8 +368,7 @@ TEST(DetectorProfile, YamlErrorsNameLineColumnAndKey) {
   EXPECT_EQ(parse_error(replaced(minimal_profile(), "[5, 0.9]", "[5, 0.9, 1]")),
             "test.yaml:5:5: detection[0]: must be a [height, value] pair");
   EXPECT_EQ(parse_error(replaced(minimal_profile(), "  - [16, 0.01]\n", "")),
-            "test.yaml:1:1: look_alike: missing key (a profile names itself, its camera and both "
-            "curves)");
+            "test.yaml:1:1: missing key 'look_alike'");
   EXPECT_EQ(parse_error("- a list\n"),
             "test.yaml: a detector profile must be a YAML mapping of keys to values (see "
             "models/sar/detectors/rgb.yaml)");

@@ -5,11 +5,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <fstream>
-#include <map>
 #include <numbers>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -20,6 +17,7 @@
 #include "abt/errors.hpp"
 #include "abt/sar/detail/format.hpp"
 #include "abt/sar/world.hpp"
+#include "yaml_field.hpp"
 
 namespace abt::sar {
 
@@ -28,6 +26,8 @@ extern const char* const kRgbDetectorYaml;
 extern const char* const kThermalDetectorYaml;
 
 namespace {
+
+using detail::Field;
 
 constexpr double kDegree = std::numbers::pi / 180.0;
 
@@ -179,117 +179,63 @@ void check_profile(const DetectorProfile& p, Fail&& fail) {
   probability("score_threshold", p.score_threshold, "");
 }
 
-/// Reads a profile file's nodes, remembering where each field was written
-/// so that the rules checked afterwards can name its line and column.
-class ProfileReader {
- public:
-  explicit ProfileReader(std::string source) : source_(std::move(source)) {}
-
-  [[noreturn]] void fail(const YAML::Mark& mark, const std::string& field,
-                         const std::string& message) const {
-    std::string at = source_;
-    if (mark.line >= 0) {
-      at += ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
+/// A list of [height, value] pairs.
+HeightCurve read_curve(const Field& f) {
+  HeightCurve c;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    const Field pair = f.item(i);
+    if (!pair.node().IsSequence() || pair.node().size() != 2) {
+      pair.fail("must be a [height, value] pair");
     }
-    if (!field.empty()) at += ": " + field;
-    detail::raise<InvalidArgument>(at + ": " + message);
+    c.points.emplace_back(pair.item(0).as_number(), pair.item(1).as_number());
   }
+  return c;
+}
 
-  /// The rules' reporter: the field's own place, or the file alone for a
-  /// field the file leaves at its default.
-  [[noreturn]] void fail(const std::string& field, const std::string& message) const {
-    const auto found = marks_.find(field);
-    fail(found != marks_.end() ? found->second : YAML::Mark::null_mark(), field, message);
+/// Where the file gives the field a rule of check_profile names
+/// ("frame_rate", "detection[2]"); nothing for a field left at its default.
+std::optional<Field> locate(const Field& doc, const std::string& field) {
+  const std::size_t bracket = field.find('[');
+  std::optional<Field> f = doc.get(field.substr(0, bracket));
+  if (!f || bracket == std::string::npos) return f;
+  const std::size_t index = std::stoul(field.substr(bracket + 1));
+  if (!f->node().IsSequence() || index >= f->node().size()) return std::nullopt;
+  return f->item(index);
+}
+
+DetectorProfile read_profile(const Field& doc) {
+  if (!doc.node().IsMap()) {
+    detail::raise<InvalidArgument>(doc.source() +
+                                   ": a detector profile must be a YAML mapping of keys to "
+                                   "values (see models/sar/detectors/rgb.yaml)");
   }
-
-  DetectorProfile read(const YAML::Node& root) {
-    if (!root.IsMap()) {
-      detail::raise<InvalidArgument>(source_ +
-                                     ": a detector profile must be a YAML mapping of keys to "
-                                     "values (see models/sar/detectors/rgb.yaml)");
-    }
-    DetectorProfile p;
-    static constexpr std::array<const char*, 4> kRequired = {"name", "camera", "detection",
-                                                             "look_alike"};
-    const std::array<std::pair<const char*, double*>, 9> numbers = {{
-        {"frame_rate", &p.frame_rate},
-        {"occlusion_exponent", &p.occlusion_exponent},
-        {"shake_scale_deg", &p.shake_scale_deg},
-        {"spurious_rate", &p.spurious_rate},
-        {"pixel_noise", &p.pixel_noise},
-        {"true_score_mean", &p.true_score_mean},
-        {"false_score_mean", &p.false_score_mean},
-        {"score_sd", &p.score_sd},
-        {"score_threshold", &p.score_threshold},
-    }};
-    std::vector<std::string_view> known(kRequired.begin(), kRequired.end());
-    for (const auto& entry : numbers) known.emplace_back(entry.first);
-    for (const auto& item : root) {
-      const std::string key = item.first.IsScalar() ? item.first.Scalar() : std::string();
-      if (std::find(known.begin(), known.end(), key) == known.end()) {
-        std::string list;
-        for (std::string_view k : known) list += (list.empty() ? "" : ", ") + std::string(k);
-        fail(item.first.Mark(), key.empty() ? "(key)" : key,
-             "unknown key (known here: " + list + ")");
-      }
-    }
-    for (const char* key : kRequired) {
-      if (!present(root[key])) {
-        fail(root.Mark(), key, "missing key (a profile names itself, its camera and both curves)");
-      }
-    }
-    p.name = text(root["name"], "name");
-    p.camera = text(root["camera"], "camera");
-    p.detection = curve(root["detection"], "detection");
-    p.look_alike = curve(root["look_alike"], "look_alike");
-    for (const auto& [key, value] : numbers) {
-      if (present(root[key])) *value = number(root[key], key);
-    }
-    check_profile(
-        p, [&](const std::string& field, const std::string& message) { fail(field, message); });
-    return p;
-  }
-
- private:
-  static bool present(const YAML::Node& node) { return node.IsDefined() && !node.IsNull(); }
-
-  std::string text(const YAML::Node& node, const std::string& field) {
-    marks_[field] = node.Mark();
-    if (!node.IsScalar()) fail(node.Mark(), field, "must be a text value");
-    return node.Scalar();
-  }
-
-  double number(const YAML::Node& node, const std::string& field) {
-    marks_[field] = node.Mark();
-    double value = 0.0;
-    if (!node.IsScalar() || !YAML::convert<double>::decode(node, value)) {
-      fail(node.Mark(), field,
-           "must be a number" + (node.IsScalar() ? ", got '" + node.Scalar() + "'" : ""));
-    }
-    if (!std::isfinite(value)) fail(node.Mark(), field, "must be finite, got " + node.Scalar());
-    return value;
-  }
-
-  /// A list of [height, value] pairs.
-  HeightCurve curve(const YAML::Node& node, const std::string& field) {
-    marks_[field] = node.Mark();
-    if (!node.IsSequence()) fail(node.Mark(), field, "must be a list of [height, value] pairs");
-    HeightCurve c;
-    for (std::size_t i = 0; i < node.size(); ++i) {
-      const std::string at = field + "[" + std::to_string(i) + "]";
-      const YAML::Node pair = node[i];
-      marks_[at] = pair.Mark();
-      if (!pair.IsSequence() || pair.size() != 2) {
-        fail(pair.Mark(), at, "must be a [height, value] pair");
-      }
-      c.points.emplace_back(number(pair[0], at + "[0]"), number(pair[1], at + "[1]"));
-    }
-    return c;
-  }
-
-  std::string source_;
-  std::map<std::string, YAML::Mark> marks_;
-};
+  DetectorProfile p;
+  const std::array<std::pair<const char*, double*>, 9> numbers = {{
+      {"frame_rate", &p.frame_rate},
+      {"occlusion_exponent", &p.occlusion_exponent},
+      {"shake_scale_deg", &p.shake_scale_deg},
+      {"spurious_rate", &p.spurious_rate},
+      {"pixel_noise", &p.pixel_noise},
+      {"true_score_mean", &p.true_score_mean},
+      {"false_score_mean", &p.false_score_mean},
+      {"score_sd", &p.score_sd},
+      {"score_threshold", &p.score_threshold},
+  }};
+  doc.only_keys({"name", "camera", "detection", "look_alike", "frame_rate", "occlusion_exponent",
+                 "shake_scale_deg", "spurious_rate", "pixel_noise", "true_score_mean",
+                 "false_score_mean", "score_sd", "score_threshold"});
+  p.name = doc.at("name").as_string();
+  p.camera = doc.at("camera").as_string();
+  p.detection = read_curve(doc.at("detection"));
+  p.look_alike = read_curve(doc.at("look_alike"));
+  const auto any = [](double) { return true; };
+  for (const auto& [key, value] : numbers) doc.number_into(key, *value, any, "");
+  check_profile(p, [&](const std::string& field, const std::string& message) {
+    if (const std::optional<Field> f = locate(doc, field)) f->fail(message);
+    detail::raise<InvalidArgument>(doc.source() + ": " + field + ": " + message);
+  });
+  return p;
+}
 
 }  // namespace
 
@@ -345,29 +291,17 @@ DetectorProfile DetectorProfile::builtin(std::string_view name) {
 }
 
 DetectorProfile parse_detector_profile(std::string_view yaml, std::string_view source) {
-  ProfileReader reader{std::string(source)};
-  YAML::Node root;
+  const std::string src(source);
+  const Field doc(detail::load_yaml(yaml, src), src, "");
   try {
-    root = YAML::Load(std::string(yaml));
+    return read_profile(doc);
   } catch (const YAML::Exception& e) {
-    reader.fail(e.mark, "", "not valid YAML: " + e.msg);
-  }
-  try {
-    return reader.read(root);
-  } catch (const YAML::Exception& e) {
-    reader.fail(e.mark, "", e.msg);
+    detail::raise<InvalidArgument>(src + ": " + e.what());
   }
 }
 
 DetectorProfile load_detector_profile(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) detail::raise<InvalidArgument>(path.string() + ": cannot open the detector profile");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) {
-    detail::raise<InvalidArgument>(path.string() + ": cannot read the detector profile");
-  }
-  return parse_detector_profile(text.str(), path.string());
+  return parse_detector_profile(detail::read_text_file(path, "detector profile"), path.string());
 }
 
 Detector::Detector(DetectorProfile profile, Camera camera)

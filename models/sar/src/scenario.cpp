@@ -4,18 +4,17 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <initializer_list>
 #include <memory>
 #include <numbers>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <utility>
 
 #include "abt/errors.hpp"
 #include "abt/sar/detail/format.hpp"
 #include "abt/sar/qgc_plan.hpp"
+#include "yaml_field.hpp"
 
 namespace abt::sar {
 
@@ -24,122 +23,7 @@ extern const char* const kDefaultScenarioYaml;
 
 namespace {
 
-/// A YAML node with where it came from: the file, its line and column, and
-/// the key path from the document's root ("planner.z_min").
-class Field {
- public:
-  Field(YAML::Node node, std::string source, std::string path)
-      : node_(std::move(node)), source_(std::move(source)), path_(std::move(path)) {}
-
-  [[nodiscard]] const YAML::Node& node() const { return node_; }
-  [[nodiscard]] const std::string& path() const { return path_; }
-  [[nodiscard]] const std::string& source() const { return source_; }
-
-  /// "file:line:col: path" for messages about this node.
-  [[nodiscard]] std::string where() const {
-    std::string at = source_;
-    const YAML::Mark mark = node_.Mark();
-    if (!node_.IsNull() && mark.line >= 0) {
-      at += ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
-    }
-    return at + ": " + path_;
-  }
-
-  [[noreturn]] void fail(const std::string& message) const {
-    detail::raise<InvalidArgument>(where() + ": " + message);
-  }
-
-  void expect_map() const {
-    if (!node_.IsMap()) fail("must be a mapping of keys to values");
-  }
-
-  /// Rejects keys outside `known` (a misspelt key would otherwise be ignored).
-  void only_keys(std::initializer_list<std::string_view> known) const {
-    expect_map();
-    for (const auto& item : node_) {
-      const std::string key = item.first.as<std::string>();
-      if (std::find(known.begin(), known.end(), key) == known.end()) {
-        std::string list;
-        for (std::string_view k : known) list += (list.empty() ? "" : ", ") + std::string(k);
-        Field(item.first, source_, child_path(key)).fail("unknown key (known here: " + list + ")");
-      }
-    }
-  }
-
-  [[nodiscard]] std::optional<Field> get(std::string_view key) const {
-    const YAML::Node child = node_[std::string(key)];
-    if (!child.IsDefined() || child.IsNull()) return std::nullopt;
-    return Field(child, source_, child_path(key));
-  }
-
-  [[nodiscard]] Field at(std::string_view key) const {
-    std::optional<Field> child = get(key);
-    if (!child) fail("missing key '" + std::string(key) + "'");
-    return *child;
-  }
-
-  [[nodiscard]] Field item(std::size_t i) const {
-    return Field(node_[i], source_, path_ + "[" + std::to_string(i) + "]");
-  }
-
-  [[nodiscard]] double as_number() const {
-    if (!node_.IsScalar()) fail("must be a number");
-    double value = 0.0;
-    if (!YAML::convert<double>::decode(node_, value)) {
-      fail("must be a number, got '" + node_.Scalar() + "'");
-    }
-    if (!std::isfinite(value)) fail("must be finite, got " + node_.Scalar());
-    return value;
-  }
-
-  [[nodiscard]] int as_int() const {
-    const double value = as_number();
-    if (value != std::floor(value) || std::abs(value) > 1e9) {
-      fail("must be a whole number, got " + node_.Scalar());
-    }
-    return static_cast<int>(value);
-  }
-
-  [[nodiscard]] std::string as_string() const {
-    if (!node_.IsScalar()) fail("must be a text value");
-    return node_.Scalar();
-  }
-
-  [[nodiscard]] std::size_t size() const {
-    if (!node_.IsSequence()) fail("must be a list");
-    return node_.size();
-  }
-
-  /// A list of exactly `n` numbers.
-  template <int N>
-  [[nodiscard]] Eigen::Matrix<double, N, 1> as_vector() const {
-    if (size() != static_cast<std::size_t>(N)) {
-      fail("must be a list of " + std::to_string(N) + " numbers");
-    }
-    Eigen::Matrix<double, N, 1> v;
-    for (int i = 0; i < N; ++i) v[i] = item(static_cast<std::size_t>(i)).as_number();
-    return v;
-  }
-
-  /// Reads an optional number into `out`, checking it with `ok`.
-  template <class Check>
-  void number_into(std::string_view key, double& out, Check ok, const char* rule) const {
-    if (std::optional<Field> child = get(key)) {
-      const double value = child->as_number();
-      if (!ok(value)) child->fail(std::string(rule) + ", got " + detail::format_number(value));
-      out = value;
-    }
-  }
-
- private:
-  [[nodiscard]] std::string child_path(std::string_view key) const {
-    return path_.empty() ? std::string(key) : path_ + "." + std::string(key);
-  }
-
-  YAML::Node node_;
-  std::string source_;
-  std::string path_;
-};
+using detail::Field;
 
 const auto any = [](double) { return true; };
 const auto positive = [](double v) { return v > 0.0; };
@@ -398,16 +282,7 @@ void read_world(const Field& f, WorldSettings& w) {
 Scenario parse_scenario(std::string_view yaml, std::string_view source,
                         const std::filesystem::path& base) {
   const std::string src(source);
-  YAML::Node root;
-  try {
-    root = YAML::Load(std::string(yaml));
-  } catch (const YAML::Exception& e) {
-    std::string at = src;
-    if (e.mark.line >= 0) {
-      at += ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1);
-    }
-    detail::raise<InvalidArgument>(at + ": not valid YAML: " + e.msg);
-  }
+  const YAML::Node root = detail::load_yaml(yaml, src);
   const Field doc(root, src, "");
   if (!root.IsMap()) {
     detail::raise<InvalidArgument>(src +
@@ -478,12 +353,8 @@ Scenario parse_scenario(std::string_view yaml, std::string_view source,
 }
 
 Scenario load_scenario(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) detail::raise<InvalidArgument>(path.string() + ": cannot open the scenario file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) detail::raise<InvalidArgument>(path.string() + ": cannot read the scenario file");
-  return parse_scenario(text.str(), path.string(), path.parent_path());
+  return parse_scenario(detail::read_text_file(path, "scenario file"), path.string(),
+                        path.parent_path());
 }
 
 std::string_view default_scenario_yaml() { return kDefaultScenarioYaml; }
