@@ -7,6 +7,7 @@
 #include <limits>
 #include <mutex>
 #include <thread>
+#include <utility>
 
 #include "abt/errors.hpp"
 #include "abt/random.hpp"
@@ -88,22 +89,21 @@ EvaluationCell summarise(FlightMode mode, const std::string& site,
 }
 
 Eigen::Vector2d random_victim(const Scenario& scenario, std::uint64_t seed) {
-  Eigen::Vector2d low = scenario.area.front();
-  Eigen::Vector2d high = low;
-  for (const Eigen::Vector2d& c : scenario.area) {
-    low = low.cwiseMin(c);
-    high = high.cwiseMax(c);
-  }
+  // The model's own uniform draw over the survey polygon (its area prior,
+  // with the victim always there), kept clear of the obstacles.
+  SearchProblem problem = make_problem(scenario);
+  problem.prior = VictimPrior{};
+  const VictimSearchModel model(std::move(problem));
   Rng rng(derive_seed(seed, 99));
-  for (int i = 0; i < (1 << 20); ++i) {
-    const Eigen::Vector2d p{uniform_real(rng, low.x(), high.x()),
-                            uniform_real(rng, low.y(), high.y())};
-    if (angle_sum_contains(scenario.area, p) &&
-        !scenario.occupancy.collides({p.x(), p.y(), 0.1}, 0.3)) {
-      return p;
+  constexpr int kTries = 1000;
+  for (int i = 0; i < kTries; ++i) {
+    const SearchState s = model.sample_initial_state(rng);
+    if (!scenario.occupancy.collides({s.victim_x, s.victim_y, 0.1}, 0.3)) {
+      return {s.victim_x, s.victim_y};
     }
   }
-  detail::raise<InvalidArgument>("random_victim: no free victim position inside the survey area");
+  detail::raise<InvalidArgument>("random_victim: no victim position clear of the obstacles in " +
+                                 std::to_string(kTries) + " draws over the survey area");
 }
 
 Evaluation evaluate(const Scenario& scenario, const MissionSettings& settings,
