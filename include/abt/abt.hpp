@@ -3,6 +3,7 @@
 /// budgets and the simulation loop.
 
 #include "abt/budget.hpp"
+#include "abt/change.hpp"
 #include "abt/errors.hpp"
 #include "abt/model.hpp"
 #include "abt/random.hpp"

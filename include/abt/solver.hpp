@@ -32,12 +32,14 @@
 #include <ctime>
 #include <limits>
 #include <optional>
+#include <ranges>
 #include <span>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "abt/budget.hpp"
+#include "abt/change.hpp"
 #include "abt/detail/chunked_vector.hpp"
 #include "abt/detail/state_pool.hpp"
 #include "abt/errors.hpp"
@@ -45,6 +47,12 @@
 #include "abt/random.hpp"
 
 namespace abt {
+
+namespace detail {
+/// Read access to a solver's internals for white-box tests; defined by them.
+template <class Solver>
+struct SolverInspector;
+}  // namespace detail
 
 /// How a new leaf of the tree gets its first value.
 enum class LeafValuation {
@@ -73,9 +81,9 @@ struct SolverOptions {
 };
 
 enum class ImproveStatus {
-  budget_spent,    ///< a limit of the budget was reached
-  stopped,         ///< the budget's stop token was triggered
-  no_particles,    ///< the current belief is empty (after a depletion)
+  budget_spent,  ///< a limit of the budget was reached
+  stopped,       ///< the budget's stop token was triggered
+  no_particles,  ///< the current belief is empty (after a depletion)
 };
 
 struct ImproveResult {
@@ -99,6 +107,34 @@ struct UpdateResult {
   std::size_t added = 0;      ///< of which replenishment added
 };
 
+/// How `Solver::apply_changes` brings the tree up to date with a changed model.
+enum class ChangeHandling {
+  /// ABT's history repair: only the episodes holding an affected state are
+  /// recomputed, each from its first affected entry; the rest is kept.
+  repair,
+  /// The reference for tests: every episode is checked without the index and
+  /// every node's statistics are recomputed from the stored episodes. Same
+  /// result as `repair` (up to rounding), much slower.
+  replay,
+  /// The baseline: the tree is discarded and as many episodes are sampled again
+  /// from the (repaired) root particles.
+  rebuild,
+};
+
+/// What one `apply_changes` call did.
+struct ChangeResult {
+  std::size_t states_affected = 0;      ///< distinct stored states a change flags
+  std::size_t entries_affected = 0;     ///< live history entries holding them
+  std::size_t episodes_repaired = 0;    ///< episodes recomputed (their values, or entries too)
+  std::size_t episodes_rerouted = 0;    ///< of those, the ones sent down another branch
+  std::size_t episodes_kept = 0;        ///< episodes left exactly as they were
+  std::size_t episodes_removed = 0;     ///< episodes dropped because their first state was deleted
+  std::size_t particles_resampled = 0;  ///< root particles added in place of deleted ones
+  std::size_t episodes_rerun = 0;       ///< `rebuild`: episodes sampled again
+  std::size_t model_steps = 0;          ///< model simulations spent, rollouts included
+  std::size_t root_particles = 0;       ///< the root's particles afterwards
+};
+
 /// Sizes of what the solver holds.
 struct TreeStats {
   std::size_t belief_nodes = 0;
@@ -114,6 +150,7 @@ struct TreeStats {
 template <class Model>
 class Solver {
   static_assert(check_model<Model>());
+  friend struct detail::SolverInspector<Solver>;
 
  public:
   using State = typename Model::State;
@@ -187,8 +224,8 @@ class Solver {
         break;
       }
       if (timed && until_check-- == 0) {
-        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() -
-                                                          wall_start).count();
+        const double wall =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
         if (budget.wall_time.count() > 0 &&
             wall >= std::chrono::duration<double>(budget.wall_time).count()) {
           break;
@@ -232,8 +269,8 @@ class Solver {
     const BeliefNode& root = belief_nodes_[kRoot];
     for (std::uint32_t i = 0; i < root.n_actions; ++i) {
       const ActionNode& an = action_nodes_[root.first_action + i];
-      out.push_back({actions_[root.first_action + i],
-                     an.visits ? an.total / an.visits : 0.0, an.visits});
+      out.push_back(
+          {actions_[root.first_action + i], an.visits ? an.total / an.visits : 0.0, an.visits});
     }
     return out;
   }
@@ -282,6 +319,173 @@ class Solver {
     return result;
   }
 
+  /// Changes the model and brings the tree up to date (ABT's model changes;
+  /// the model must satisfy `abt::ChangeableModel`, see `abt/change.hpp`).
+  ///
+  /// All of `changes` are applied, in order, to a copy of the model first: a
+  /// change the model rejects throws from here and leaves the solver as it
+  /// was. The changed model then flags the distinct states the solver holds
+  /// (`affected`), the index from states to history entries gives the episodes
+  /// that hold them, and each is repaired from its first affected entry:
+  /// - only rewards (or the leaf's heuristic) changed: recomputed in place;
+  /// - a transition changed, or the next state was deleted: the step is
+  ///   simulated again with the episode's action (split dynamics), and so is
+  ///   every later step while the observations keep to the old branch;
+  /// - the observation differs from the branch the episode took: the episode
+  ///   is re-routed to the branch of the new observation (created when new)
+  ///   and ends there, its new last belief valued as a new leaf is;
+  /// - a state that is now terminal ends the episode there;
+  /// - the first state itself was deleted: the episode is dropped, and the root
+  ///   gets a replacement particle: a fresh draw from the initial belief before
+  ///   the first `update`, else the model's `relocate` of the deleted state, or
+  ///   without it a copy of a surviving root particle.
+  /// Every action node the old and new episodes pass is corrected by taking the
+  /// old returns away and adding the new ones, so the statistics are what a
+  /// recomputation from the stored episodes gives.
+  ///
+  /// The tree is always the subtree of the current belief (`update` prunes the
+  /// rest), so a change before the first `update` repairs the whole tree,
+  /// initial belief included, and a change during execution repairs the
+  /// subtree that is still reachable. If the model throws during the repair
+  /// the exception propagates; the solver then keeps the changed model and
+  /// only the root's surviving particles (its tree is discarded).
+  template <std::ranges::forward_range Changes>
+  ChangeResult apply_changes(const Changes& changes, ChangeHandling how = ChangeHandling::repair) {
+    static_assert(check_changeable_model<Model>());
+    static_assert(std::convertible_to<std::ranges::range_reference_t<const Changes&>,
+                                      const typename Model::Change&>,
+                  "abt::Solver::apply_changes: the range must hold the model's Change values");
+    Model changed = model_;
+    std::size_t count = 0;
+    for (const typename Model::Change& c : changes) {
+      changed.apply_change(c);
+      ++count;
+    }
+    ChangeResult result;
+    if (count == 0) {
+      result.root_particles = histories_.size();
+      return result;
+    }
+    if (static_cast<double>(changed.discount()) != discount_) {
+      detail::raise<InvalidArgument>(
+          "abt::Solver::apply_changes: a change altered the model's discount() from " +
+          std::to_string(discount_) + " to " +
+          std::to_string(static_cast<double>(changed.discount())) + "; it must stay the same");
+    }
+    model_ = std::move(changed);
+    const std::size_t steps_before = model_steps_;
+    auto flags_of = [&](const State& s) {
+      Affected f = Affected::none;
+      for (const typename Model::Change& c : changes) f |= model_.affected(c, s);
+      return f;
+    };
+    try {
+      state_flags_.assign(pool_.size(), Affected::none);
+      std::vector<std::uint32_t> affected_states;
+      for (std::uint32_t id = 0; id < pool_.size(); ++id) {
+        const Affected f = flags_of(pool_[id]);
+        if (f == Affected::none) continue;
+        state_flags_[id] = f;
+        affected_states.push_back(id);
+      }
+      result.states_affected = affected_states.size();
+      if (how == ChangeHandling::rebuild) {
+        rebuild_tree(flags_of, result);
+      } else {
+        repair_tree(affected_states, how, flags_of, result);
+      }
+    } catch (...) {
+      keep_surviving_particles();
+      throw;
+    }
+    result.model_steps = model_steps_ - steps_before;
+    result.root_particles = histories_.size();
+    return result;
+  }
+
+  /// Recomputes every node's statistics from the stored episodes and checks
+  /// the solver's bookkeeping (the history starts, the state index, the
+  /// links). Throws abt::LogicError naming the first discrepancy beyond
+  /// `tolerance` (relative, on the sums of returns). It walks the whole tree:
+  /// for tests and debugging, not for the planning loop.
+  void check_consistency(double tolerance = 1e-9) const {
+    std::vector<double> total(action_nodes_.size(), 0.0);
+    std::vector<double> magnitude(action_nodes_.size(), 0.0);
+    std::vector<std::uint32_t> visits(action_nodes_.size(), 0);
+    std::vector<std::uint32_t> belief_visits(belief_nodes_.size(), 0);
+    auto fail = [](const std::string& what) {
+      detail::raise<LogicError>("abt::Solver::check_consistency: " + what);
+    };
+    std::size_t live = 0;
+    for (std::size_t h = 0; h < histories_.size(); ++h) {
+      const std::uint32_t start = histories_[h];
+      if (h > 0 && histories_[h - 1] >= start) fail("the history starts are not ascending");
+      if (start >= entries_.size() || entries_[start].belief != kRoot) {
+        fail("history " + std::to_string(h) + " does not start at the root");
+      }
+      if (start > 0 && entries_[start - 1].action_node != kNone) {
+        fail("history " + std::to_string(h) + " starts inside another episode");
+      }
+      std::uint32_t last = start;
+      while (entries_[last].action_node != kNone) ++last;
+      live += last - start + 1;
+      double g = entries_[last].reward;
+      for (std::uint32_t i = last; i-- > start;) {
+        const Entry& e = entries_[i];
+        if (e.belief == kNone) fail("entry " + std::to_string(i) + " is dead but in a history");
+        const Entry& next = entries_[i + 1];
+        if (find_edge_from(e.action_node, next.belief) == kNone) {
+          fail("entry " + std::to_string(i + 1) + " is in a belief that its action has no edge to");
+        }
+        g = e.reward + discount_ * g;
+        total[e.action_node] += g;
+        magnitude[e.action_node] += std::abs(g);
+        ++visits[e.action_node];
+        ++belief_visits[e.belief];
+      }
+    }
+    for (std::uint32_t an = 0; an < action_nodes_.size(); ++an) {
+      const ActionNode& node = action_nodes_[an];
+      if (node.visits != visits[an]) {
+        fail("action node " + std::to_string(an) + " counts " + std::to_string(node.visits) +
+             " visits; its episodes make " + std::to_string(visits[an]));
+      }
+      if (std::abs(node.total - total[an]) > tolerance * std::max(1.0, magnitude[an])) {
+        fail("action node " + std::to_string(an) + " holds the return sum " +
+             std::to_string(node.total) + "; its episodes give " + std::to_string(total[an]));
+      }
+    }
+    for (std::uint32_t b = 0; b < belief_nodes_.size(); ++b) {
+      const BeliefNode& node = belief_nodes_[b];
+      std::uint32_t tried = 0;
+      for (std::uint32_t i = 0; i < node.n_actions; ++i) tried += visits[node.first_action + i] > 0;
+      if (node.visits != belief_visits[b] || node.n_tried != tried) {
+        fail("belief " + std::to_string(b) + " counts " + std::to_string(node.visits) +
+             " visits and " + std::to_string(node.n_tried) + " tried actions; its episodes make " +
+             std::to_string(belief_visits[b]) + " and " + std::to_string(tried));
+      }
+    }
+    std::size_t indexed = 0;
+    for (std::uint32_t id = 0; id < state_head_.size(); ++id) {
+      for (std::uint32_t e = state_head_[id]; e != kNone; e = entries_[e].next_same_state) {
+        if (entries_[e].state != id) {
+          fail("entry " + std::to_string(e) + " is indexed under a state it does not hold");
+        }
+        indexed += entries_[e].belief != kNone;
+      }
+    }
+    std::size_t alive = 0;
+    for (std::size_t i = 0; i < entries_.size(); ++i) alive += entries_[i].belief != kNone;
+    if (alive != live) {
+      fail(std::to_string(alive) + " live entries, of which the histories hold " +
+           std::to_string(live));
+    }
+    if (indexed != live) {
+      fail("the state index reaches " + std::to_string(indexed) + " of " + std::to_string(live) +
+           " live entries");
+    }
+  }
+
   [[nodiscard]] TreeStats stats() const {
     TreeStats s;
     s.belief_nodes = belief_nodes_.size();
@@ -291,11 +495,11 @@ class Solver {
     s.histories = histories_.size();
     s.states = pool_.size();
     s.root_particles = histories_.size();
-    s.bytes = pool_.bytes() + belief_nodes_.bytes() + action_nodes_.bytes() + actions_.bytes() +
-              edges_.bytes() +
-              entries_.bytes() +
-              (histories_.capacity() + map_.capacity()) * sizeof(std::uint32_t) +
-              live_states_.capacity() / 8;
+    s.bytes =
+        pool_.bytes() + belief_nodes_.bytes() + action_nodes_.bytes() + actions_.bytes() +
+        edges_.bytes() + entries_.bytes() +
+        (histories_.capacity() + map_.capacity() + state_head_.capacity()) * sizeof(std::uint32_t) +
+        live_states_.capacity() / 8;
     return s;
   }
 
@@ -324,13 +528,11 @@ class Solver {
   static constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
   static constexpr std::uint32_t kRoot = 0;
 
-  /// A belief node's particles are the entries that reach it, linked through
-  /// `Entry::next_in_belief`. The root's particles are also exactly the first
-  /// entries of the histories (every history starts at the root), which is
-  /// the array the solver samples start states from.
+  /// A belief node's particles are the entries that reach it. The root's
+  /// particles are exactly the first entries of the histories (every history
+  /// starts at the root), which is the array the solver samples start states
+  /// from.
   struct BeliefNode {
-    std::uint32_t first_particle = kNone;
-    std::uint32_t particle_count = 0;
     std::uint32_t first_action = kNone;  ///< block of n_actions action nodes
     std::uint32_t n_actions = 0;
     std::uint32_t n_tried = 0;  ///< action nodes with at least one visit
@@ -347,12 +549,17 @@ class Solver {
     std::uint32_t next;
   };
   /// One step of a stored episode. The entries of an episode are contiguous;
-  /// `histories_` holds the index of each episode's first entry.
+  /// `histories_` holds the index of each episode's first entry. The entries
+  /// that hold one state are linked (newest first) from `state_head_`: the
+  /// index that model changes use to find what they affect. An entry that a
+  /// repair replaced is dead (belief kNone) until the next re-rooting drops it.
   struct Entry {
     std::uint32_t state;
-    std::uint32_t belief;
-    std::uint32_t action_node;     ///< kNone on an episode's last entry
-    std::uint32_t next_in_belief;  ///< the belief's next particle, or kNone
+    std::uint32_t belief;           ///< kNone: a dead entry
+    std::uint32_t action_node;      ///< kNone on an episode's last entry
+    std::uint32_t next_same_state;  ///< the next older entry holding the same state, or kNone
+    /// The step's reward; on an episode's last entry, the value its leaf was
+    /// given (0 for a terminal state or the depth limit).
     double reward;
   };
 
@@ -377,7 +584,8 @@ class Solver {
     std::size_t limit = options_.max_depth;
     if (options_.discount_cutoff > 0.0 && discount_ < 1.0) {
       const double d = std::ceil(std::log(options_.discount_cutoff) / std::log(discount_));
-      if (d < static_cast<double>(limit)) limit = std::max<std::size_t>(1, static_cast<std::size_t>(d));
+      if (d < static_cast<double>(limit))
+        limit = std::max<std::size_t>(1, static_cast<std::size_t>(d));
     }
     return limit;
   }
@@ -390,6 +598,8 @@ class Solver {
     entries_.reset();
     std::vector<std::uint32_t>().swap(histories_);
     std::vector<std::uint32_t>().swap(map_);
+    std::vector<std::uint32_t>().swap(state_head_);
+    std::vector<Affected>().swap(state_flags_);
     std::vector<bool>().swap(live_states_);
     pool_.reset();
   }
@@ -414,11 +624,14 @@ class Solver {
   }
 
   std::uint32_t push_entry(const State& state, std::uint32_t belief) {
+    return push_entry_id(pool_.intern(state), belief);
+  }
+
+  std::uint32_t push_entry_id(std::uint32_t state, std::uint32_t belief) {
     const std::uint32_t e = index(entries_.size());
-    BeliefNode& node = belief_nodes_[belief];
-    entries_.push_back(Entry{pool_.intern(state), belief, kNone, node.first_particle, 0.0});
-    node.first_particle = e;
-    ++node.particle_count;
+    if (state >= state_head_.size()) state_head_.resize(state + 1, kNone);
+    entries_.push_back(Entry{state, belief, kNone, state_head_[state], 0.0});
+    state_head_[state] = e;
     return e;
   }
 
@@ -454,14 +667,38 @@ class Solver {
     return kNone;
   }
 
+  /// The edge from `action_node` to the belief `child`, or kNone.
+  std::uint32_t find_edge_from(std::uint32_t action_node, std::uint32_t child) const {
+    for (std::uint32_t e = action_nodes_[action_node].first_edge; e != kNone; e = edges_[e].next) {
+      if (edges_[e].child == child) return e;
+    }
+    return kNone;
+  }
+
+  /// A new belief under `action_node` for observations with `key`.
+  std::uint32_t add_child(std::uint32_t action_node, const Key& key) {
+    const std::uint32_t child = index(belief_nodes_.size());
+    belief_nodes_.push_back(BeliefNode{});
+    edges_.push_back(Edge{key, child, action_nodes_[action_node].first_edge});
+    action_nodes_[action_node].first_edge = index(edges_.size() - 1);
+    return child;
+  }
+
+  /// The child of `action_node` for `key`, created when there is none.
+  std::uint32_t child_for(std::uint32_t action_node, const Key& key) {
+    const std::uint32_t child = find_edge(action_node, key);
+    return child == kNone ? add_child(action_node, key) : child;
+  }
+
   /// How many legal actions `legal` (the model's actions(s) for a state
   /// that is not terminal) holds; none breaks the model's contract.
   template <class Range>
   static std::size_t legal_count(const Range& legal) {
     const auto n = std::ranges::size(legal);
     if (n == 0) {
-      detail::raise<ModelError>("abt::Solver: the model's actions() returned no action for a "
-                                "non-terminal state");
+      detail::raise<ModelError>(
+          "abt::Solver: the model's actions() returned no action for a "
+          "non-terminal state");
     }
     return static_cast<std::size_t>(n);
   }
@@ -575,12 +812,7 @@ class Solver {
       const Key key = key_of(st.observation);
       std::uint32_t child = find_edge(an, key);
       const bool is_new = child == kNone;
-      if (is_new) {
-        child = index(belief_nodes_.size());
-        belief_nodes_.push_back(BeliefNode{});
-        edges_.push_back(Edge{key, child, action_nodes_[an].first_edge});
-        action_nodes_[an].first_edge = index(edges_.size() - 1);
-      }
+      if (is_new) child = add_child(an, key);
       s = std::move(st.next_state);
       push_entry(s, child);
       if (st.terminal) break;
@@ -590,23 +822,36 @@ class Solver {
       }
       b = child;
     }
-    backup(first, leaf);
+    entries_.back().reward = leaf;
+    accumulate(first, index(entries_.size() - 1), +1);
   }
 
   State sample_root_state() {
     return pool_[entries_[histories_[uniform_index(rng_, histories_.size())]].state];
   }
 
-  void backup(std::uint32_t first, double leaf) {
-    double g = leaf;
-    for (std::size_t i = entries_.size() - 1; i-- > first;) {
+  /// Adds (`sign` +1) or takes away (-1) the discounted returns of the episode
+  /// whose entries are first..last to the action nodes it took; the leaf value
+  /// is the last entry's reward.
+  void accumulate(std::uint32_t first, std::uint32_t last, int sign) {
+    double g = entries_[last].reward;
+    for (std::uint32_t i = last; i-- > first;) {
       const Entry& e = entries_[i];
       g = e.reward + discount_ * g;
       ActionNode& an = action_nodes_[e.action_node];
-      an.total += g;
       BeliefNode& node = belief_nodes_[e.belief];
-      if (an.visits++ == 0) ++node.n_tried;
-      ++node.visits;
+      if (sign > 0) {
+        an.total += g;
+        if (an.visits++ == 0) ++node.n_tried;
+        ++node.visits;
+      } else {
+        an.total -= g;
+        if (--an.visits == 0) {
+          an.total = 0.0;  // no rounding residue on an action nobody takes any more
+          --node.n_tried;
+        }
+        --node.visits;
+      }
     }
   }
 
@@ -691,7 +936,8 @@ class Solver {
     const std::size_t entry_base = map_.size();
     map_.resize(entry_base + entries_.size(), kNone);
     for (std::size_t i = 0; i < entries_.size(); ++i) {
-      if (map_[entries_[i].belief] != kNone) map_[entry_base + i] = index(kept_entries++);
+      const std::uint32_t b = entries_[i].belief;
+      if (b != kNone && map_[b] != kNone) map_[entry_base + i] = index(kept_entries++);
     }
     for (std::size_t i = 0; i < entries_.size(); ++i) {
       const std::uint32_t to = map_[entry_base + i];
@@ -699,7 +945,6 @@ class Solver {
       Entry e = entries_[i];
       e.belief = map_[e.belief];
       e.action_node = remap(e.action_node, action_base);
-      e.next_in_belief = remap(e.next_in_belief, entry_base);
       live_states_[e.state] = true;
       entries_[to] = e;
       if (e.belief == kRoot) histories_.push_back(to);
@@ -710,7 +955,6 @@ class Solver {
       const std::uint32_t to = map_[b];
       if (to == kNone) continue;
       BeliefNode node = belief_nodes_[b];
-      node.first_particle = remap(node.first_particle, entry_base);
       node.first_action = remap(node.first_action, action_base);
       belief_nodes_[to] = node;
     }
@@ -720,16 +964,290 @@ class Solver {
     // whose compaction costs a rehash.
     std::size_t live = 0;
     for (std::size_t id = 0; id < live_states_.size(); ++id) live += live_states_[id];
-    if (live * 2 < pool_.size()) {
-      std::vector<std::uint32_t> state_map;
-      pool_.compact(live_states_, state_map);
-      for (std::size_t i = 0; i < entries_.size(); ++i) entries_[i].state = state_map[entries_[i].state];
+    std::vector<std::uint32_t> state_map;
+    const bool compact_pool = live * 2 < pool_.size();
+    if (compact_pool) pool_.compact(live_states_, state_map);
+    // The same-state links are rebuilt, newest first, without the dead entries.
+    state_head_.assign(pool_.size(), kNone);
+    for (std::size_t i = 0; i < entries_.size(); ++i) {
+      Entry& e = entries_[i];
+      if (compact_pool) e.state = state_map[e.state];
+      e.next_same_state = state_head_[e.state];
+      state_head_[e.state] = static_cast<std::uint32_t>(i);
     }
     if (histories_.capacity() > 4096 && histories_.size() * 4 < histories_.capacity()) {
       histories_.shrink_to_fit();
     }
   }
 
+  // ---- model changes ----------------------------------------------------
+
+  /// Whether a leaf at a state with these flags must be valued again: its
+  /// heuristic changed, or it was valued by a rollout, which any change may
+  /// alter.
+  bool leaf_affected(Affected flags) const {
+    if (flags == Affected::none) return false;
+    if constexpr (HasHeuristic<Model>) {
+      if (options_.leaf != LeafValuation::rollout) return has(flags, Affected::heuristic);
+    }
+    return true;
+  }
+
+  /// The last entry of the episode that starts at `start`.
+  std::uint32_t episode_end(std::uint32_t start) const {
+    std::uint32_t last = start;
+    while (entries_[last].action_node != kNone) ++last;
+    return last;
+  }
+
+  /// The first entry of the episode that holds entry `e`: episodes are
+  /// contiguous, and every one but the last of an episode takes an action.
+  std::uint32_t episode_start(std::uint32_t e) const {
+    while (e > 0 && entries_[e - 1].action_node != kNone) --e;
+    return e;
+  }
+
+  template <class FlagsOf>
+  void repair_tree(const std::vector<std::uint32_t>& affected_states, ChangeHandling how,
+                   const FlagsOf& flags_of, ChangeResult& result) {
+    std::vector<std::uint32_t> starts;
+    if (how == ChangeHandling::repair) {
+      for (std::uint32_t id : affected_states) {
+        for (std::uint32_t e = state_head_[id]; e != kNone; e = entries_[e].next_same_state) {
+          if (entries_[e].belief == kNone) continue;
+          ++result.entries_affected;
+          starts.push_back(episode_start(e));
+        }
+      }
+      std::sort(starts.begin(), starts.end());
+      starts.erase(std::unique(starts.begin(), starts.end()), starts.end());
+    } else {
+      // The reference: every episode, every entry, asking the model again.
+      for (std::uint32_t start : histories_) {
+        bool any = false;
+        for (std::uint32_t i = start, last = episode_end(start); i <= last; ++i) {
+          if (flags_of(pool_[entries_[i].state]) == Affected::none) continue;
+          ++result.entries_affected;
+          any = true;
+        }
+        if (any) starts.push_back(start);
+      }
+    }
+    result.episodes_kept = histories_.size() - starts.size();
+    std::vector<std::uint32_t> removed;
+    std::vector<std::uint32_t> added;
+    std::vector<State> deleted_roots;
+    for (std::uint32_t start : starts) {
+      const std::uint32_t moved_to = repair_episode(start, result, deleted_roots);
+      if (moved_to == start) continue;
+      removed.push_back(start);
+      if (moved_to != kNone) added.push_back(moved_to);
+    }
+    // `removed` is ascending like `histories_`; new episodes go at the end,
+    // past every older entry, so the starts stay ascending.
+    if (!removed.empty()) {
+      std::size_t r = 0;
+      std::size_t out = 0;
+      for (std::uint32_t start : histories_) {
+        if (r < removed.size() && removed[r] == start) {
+          ++r;
+          continue;
+        }
+        histories_[out++] = start;
+      }
+      histories_.resize(out);
+    }
+    histories_.insert(histories_.end(), added.begin(), added.end());
+    resample_deleted(deleted_roots, flags_of, result);
+    if (how == ChangeHandling::replay) recompute_statistics();
+  }
+
+  /// Repairs one episode (see apply_changes). Returns `start` when it was kept
+  /// or mended in place, the start of its replacement, or kNone when it was
+  /// dropped.
+  std::uint32_t repair_episode(std::uint32_t start, ChangeResult& result,
+                               std::vector<State>& deleted_roots) {
+    const std::uint32_t last = episode_end(start);
+    auto flags = [&](std::uint32_t entry) { return state_flags_[entries_[entry].state]; };
+    bool relevant = has(flags(start), Affected::deleted) || leaf_affected(flags(last));
+    for (std::uint32_t j = start; j <= last && !relevant; ++j) {
+      const Affected f = flags(j);
+      relevant = (j < last && has(f, Affected::reward | Affected::transition)) ||
+                 (j > start && has(f, Affected::observation | Affected::deleted));
+    }
+    if (!relevant) {
+      ++result.episodes_kept;
+      return start;
+    }
+    ++result.episodes_repaired;
+    accumulate(start, last, -1);
+    if (has(flags(start), Affected::deleted)) {
+      deleted_roots.push_back(pool_[entries_[start].state]);
+      kill(start, last);
+      ++result.episodes_removed;
+      return kNone;
+    }
+
+    scratch_.clear();
+    std::uint32_t cur = entries_[start].state;
+    std::uint32_t belief = kRoot;
+    bool same = true;  // the episode so far is the stored one, state for state
+    for (std::uint32_t j = start;; ++j) {
+      const Entry old = entries_[j];
+      const std::size_t depth = j - start;
+      const Affected f = same ? state_flags_[cur] : Affected::none;
+      const State state = pool_[cur];
+      if ((!same || has(f, Affected::transition)) && model_.is_terminal(state)) {
+        scratch_.push_back(Entry{cur, belief, kNone, kNone, 0.0});
+        break;
+      }
+      if (old.action_node == kNone) {
+        const double leaf = same && !leaf_affected(f) ? old.reward : leaf_value(state, depth);
+        scratch_.push_back(Entry{cur, belief, kNone, kNone, leaf});
+        break;
+      }
+      const std::uint32_t an = old.action_node;
+      const Action& action = actions_[an];
+      const Entry next_old = entries_[j + 1];
+      const Affected next_flags = same ? state_flags_[next_old.state] : Affected::none;
+      std::uint32_t next = next_old.state;
+      std::uint32_t child = next_old.belief;
+      double reward = old.reward;
+      if (!same || has(f, Affected::transition) || has(next_flags, Affected::deleted)) {
+        State s2 = model_.next_state(state, action, rng_);
+        const Observation o = model_.observe(s2, action, rng_);
+        reward = static_cast<double>(model_.reward(state, action, s2));
+        ++model_steps_;
+        child = child_for(an, key_of(o));
+        next = pool_.intern(s2);
+      } else {
+        if (has(f, Affected::reward)) {
+          reward = static_cast<double>(model_.reward(state, action, pool_[next]));
+        }
+        if (has(next_flags, Affected::observation)) {
+          child = child_for(an, key_of(model_.observe(pool_[next], action, rng_)));
+        }
+      }
+      check_reward(reward);
+      scratch_.push_back(Entry{cur, belief, an, kNone, reward});
+      if (child != next_old.belief) {
+        // Another branch: the episode ends at its belief, valued as a new leaf.
+        ++result.episodes_rerouted;
+        scratch_.push_back(Entry{next, child, kNone, kNone, leaf_value(pool_[next], depth + 1)});
+        break;
+      }
+      same = same && next == next_old.state;
+      cur = next;
+      belief = child;
+    }
+
+    bool in_place = scratch_.size() == last - start + 1;
+    for (std::size_t k = 0; in_place && k < scratch_.size(); ++k) {
+      const Entry& o = entries_[start + k];
+      const Entry& n = scratch_[k];
+      in_place = o.state == n.state && o.belief == n.belief && o.action_node == n.action_node;
+    }
+    if (in_place) {
+      for (std::size_t k = 0; k < scratch_.size(); ++k)
+        entries_[start + k].reward = scratch_[k].reward;
+      accumulate(start, last, +1);
+      return start;
+    }
+    kill(start, last);
+    const std::uint32_t first = index(entries_.size());
+    for (const Entry& n : scratch_) {
+      const std::uint32_t e = push_entry_id(n.state, n.belief);
+      entries_[e].action_node = n.action_node;
+      entries_[e].reward = n.reward;
+    }
+    accumulate(first, index(entries_.size() - 1), +1);
+    return first;
+  }
+
+  /// Marks entries first..last dead; the next re-rooting drops them.
+  void kill(std::uint32_t first, std::uint32_t last) {
+    for (std::uint32_t i = first; i <= last; ++i) entries_[i].belief = kNone;
+  }
+
+  /// Gives the root a particle for each of its deleted ones (see apply_changes).
+  template <class FlagsOf>
+  void resample_deleted(const std::vector<State>& deleted, const FlagsOf& flags_of,
+                        ChangeResult& result) {
+    const std::size_t survivors = histories_.size();
+    for (const State& gone : deleted) {
+      if (at_initial_belief_) {
+        add_particle(model_.sample_initial_state(rng_));
+      } else if constexpr (HasRelocation<Model>) {
+        State moved = model_.relocate(gone, rng_);
+        if (has(flags_of(moved), Affected::deleted)) {
+          detail::raise<ModelError>(
+              "abt::Solver::apply_changes: the model's relocate() returned a state that the "
+              "change deletes");
+        }
+        add_particle(moved);
+      } else {
+        if (survivors == 0) continue;
+        add_particle(pool_[entries_[histories_[uniform_index(rng_, survivors)]].state]);
+      }
+      ++result.particles_resampled;
+    }
+  }
+
+  /// `rebuild`: the root keeps its particles (deleted ones replaced), the tree
+  /// goes, and as many episodes as it held are sampled again.
+  template <class FlagsOf>
+  void rebuild_tree(const FlagsOf& flags_of, ChangeResult& result) {
+    std::size_t episodes = 0;
+    std::vector<State> kept;
+    std::vector<State> deleted;
+    for (std::uint32_t start : histories_) {
+      const Entry& e = entries_[start];
+      episodes += e.action_node != kNone;
+      (has(state_flags_[e.state], Affected::deleted) ? deleted : kept).push_back(pool_[e.state]);
+    }
+    result.episodes_removed = histories_.size();
+    if (at_initial_belief_) {
+      reset();
+    } else {
+      clear_storage();
+      belief_nodes_.push_back(BeliefNode{});
+      for (const State& s : kept) add_particle(s);
+      resample_deleted(deleted, flags_of, result);
+    }
+    if (episodes > 0) result.episodes_rerun = improve(Budget::episodes(episodes)).episodes;
+  }
+
+  /// After a model exception in a repair: keeps only the root's particles that
+  /// were not deleted, with no tree.
+  void keep_surviving_particles() {
+    if (at_initial_belief_) {
+      reset();
+      return;
+    }
+    std::vector<State> kept;
+    for (std::uint32_t start : histories_) {
+      const Entry& e = entries_[start];
+      if (e.belief == kNone) continue;
+      if (e.state < state_flags_.size() && has(state_flags_[e.state], Affected::deleted)) continue;
+      kept.push_back(pool_[e.state]);
+    }
+    clear_storage();
+    belief_nodes_.push_back(BeliefNode{});
+    for (const State& s : kept) add_particle(s);
+  }
+
+  /// `replay`: every node's statistics from the stored episodes alone.
+  void recompute_statistics() {
+    for (std::size_t an = 0; an < action_nodes_.size(); ++an) {
+      action_nodes_[an].total = 0.0;
+      action_nodes_[an].visits = 0;
+    }
+    for (std::size_t b = 0; b < belief_nodes_.size(); ++b) {
+      belief_nodes_[b].n_tried = 0;
+      belief_nodes_[b].visits = 0;
+    }
+    for (std::uint32_t start : histories_) accumulate(start, episode_end(start), +1);
+  }
 
   /// Tops the root up with states consistent with (action, observation).
   void replenish(const std::vector<State>& previous, const Action& action,
@@ -757,9 +1275,8 @@ class Solver {
     }
     if constexpr (HasParticleGeneration<Model>) {
       if (added < wanted) {
-        std::vector<State> generated =
-            model_.generate_particles(std::span<const State>(previous), action, observation,
-                                      wanted - added, rng_);
+        std::vector<State> generated = model_.generate_particles(
+            std::span<const State>(previous), action, observation, wanted - added, rng_);
         for (State& s : generated) {
           if (added == wanted) break;
           add_particle(s);
@@ -783,8 +1300,8 @@ class Solver {
       const State& s = previous[uniform_index(rng_, previous.size())];
       if (model_.is_terminal(s)) continue;
       auto st = model_.step(s, action, rng_);
-      const double w = static_cast<double>(model_.observation_likelihood(st.next_state, action,
-                                                                         observation));
+      const double w =
+          static_cast<double>(model_.observation_likelihood(st.next_state, action, observation));
       if (!(w >= 0.0) || !std::isfinite(w)) {
         detail::raise<ModelError>("abt::Solver: observation_likelihood() returned " +
                                   std::to_string(w));
@@ -821,8 +1338,11 @@ class Solver {
   detail::ChunkedVector<Entry> entries_;
   std::vector<std::uint32_t> histories_;  ///< first entry of each history
   detail::StatePool<State> pool_;
-  std::vector<std::uint32_t> map_;  ///< reroot's renumbering, kept to reuse its memory
-  std::vector<bool> live_states_;   ///< reroot's marks of the states still used
+  std::vector<std::uint32_t> map_;         ///< reroot's renumbering, kept to reuse its memory
+  std::vector<bool> live_states_;          ///< reroot's marks of the states still used
+  std::vector<std::uint32_t> state_head_;  ///< per pool state: its newest entry, or kNone
+  std::vector<Affected> state_flags_;      ///< apply_changes: the flags of each pool state
+  std::vector<Entry> scratch_;             ///< apply_changes: the episode being repaired
 };
 
 }  // namespace abt

@@ -32,3 +32,6 @@ endfunction()
 
 abt_add_compile_fail(missing_step missing_step.cpp ABT_WITH_STEP
   "abt: a model needs `abt::Step")
+
+abt_add_compile_fail(changes_unsupported changes_unsupported.cpp ABT_WITH_CHANGES
+  "abt: changes need `void apply_change")
