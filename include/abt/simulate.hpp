@@ -8,14 +8,25 @@
 /// run is reproducible and the world does not depend on how much the solver
 /// planned. Times are measured here for reporting only; planning itself stops
 /// on the budget.
+///
+/// With a schedule of model changes (a changeable model, `abt/change.hpp`),
+/// the changes of step t happen at the start of step t, before planning: the
+/// world's model changes (a true state the change deletes goes where the
+/// model's `relocate` sends it), and the solver's tree is repaired or rebuilt.
 
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <ctime>
+#include <span>
+#include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "abt/budget.hpp"
+#include "abt/change.hpp"
+#include "abt/errors.hpp"
 #include "abt/model.hpp"
 #include "abt/random.hpp"
 #include "abt/solver.hpp"
@@ -51,12 +62,29 @@ struct StepRecord {
   UpdateStatus update = UpdateStatus::ok;
 };
 
+/// Model changes that happen at the start of step `step` (counted from 0).
+template <class Change>
+struct ScheduledChange {
+  std::size_t step = 0;
+  std::vector<Change> changes;
+};
+
+/// What the changes of one step cost the solver.
+struct ChangeRecord {
+  std::size_t step = 0;
+  double wall_seconds = 0.0;  ///< apply_changes, wall clock
+  double cpu_seconds = 0.0;   ///< apply_changes, process CPU time
+  ChangeResult result;
+  bool true_state_moved = false;  ///< the change deleted the world's state, which was relocated
+};
+
 struct EpisodeResult {
   double discounted_return = 0.0;
   double undiscounted_return = 0.0;
   std::size_t steps = 0;
   EpisodeEnd end = EpisodeEnd::max_steps;
   std::vector<StepRecord> records;
+  std::vector<ChangeRecord> changes;  ///< one per step that had changes, in order
 };
 
 namespace detail {
@@ -66,24 +94,24 @@ inline double seconds_since(std::chrono::steady_clock::time_point start) {
 inline double cpu_seconds_since(std::clock_t start) {
   return static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC;
 }
-}  // namespace detail
 
-/// Runs one episode of `model` planned by a fresh `Solver<Model>`. The world
-/// uses `derive_seed(seed, 0)`, the solver `derive_seed(seed, 1)` (overriding
-/// `options.seed`).
-template <class Model>
-EpisodeResult run_episode(const Model& model, SolverOptions options, const RunOptions& run,
-                          std::uint64_t seed) {
+/// The loop of run_episode; `before_step(step, solver, model, state, world,
+/// result)` runs at the start of each step, before the terminal test.
+template <class Model, class BeforeStep>
+EpisodeResult run_episode_loop(Model& model, SolverOptions options, const RunOptions& run,
+                               std::uint64_t seed, BeforeStep&& before_step) {
+  using Plain = std::remove_const_t<Model>;
   Rng world(derive_seed(seed, 0));
   options.seed = derive_seed(seed, 1);
-  Solver<Model> solver(model, options);
+  Solver<Plain> solver(model, options);
   const std::size_t full_depth = options.max_depth;
 
   EpisodeResult result;
-  typename Model::State state = model.sample_initial_state(world);
+  typename Plain::State state = model.sample_initial_state(world);
   double weight = 1.0;
   const double discount = model.discount();
   while (result.steps < run.max_steps) {
+    before_step(result.steps, solver, model, state, world, result);
     if (model.is_terminal(state)) {
       result.end = EpisodeEnd::terminal;
       return result;
@@ -128,6 +156,64 @@ EpisodeResult run_episode(const Model& model, SolverOptions options, const RunOp
   }
   result.end = EpisodeEnd::max_steps;
   return result;
+}
+}  // namespace detail
+
+/// Runs one episode of `model` planned by a fresh `Solver<Model>`. The world
+/// uses `derive_seed(seed, 0)`, the solver `derive_seed(seed, 1)` (overriding
+/// `options.seed`).
+template <class Model>
+EpisodeResult run_episode(const Model& model, SolverOptions options, const RunOptions& run,
+                          std::uint64_t seed) {
+  return detail::run_episode_loop(model, options, run, seed, [](auto&&...) {});
+}
+
+/// The same with model changes: at the start of each step that `schedule`
+/// names, its changes (all the entries for that step, in order) are applied to
+/// the world's copy of the model and, by `apply_changes(changes, how)`, to the
+/// solver's. A world state that the changes delete is moved by the model's
+/// `relocate`; a model without one then gets abt::LogicError. Throws
+/// abt::InvalidArgument for a change the model rejects.
+template <class Model>
+EpisodeResult run_episode(const Model& model, SolverOptions options, const RunOptions& run,
+                          std::uint64_t seed,
+                          std::span<const ScheduledChange<typename Model::Change>> schedule,
+                          ChangeHandling how = ChangeHandling::repair) {
+  static_assert(check_changeable_model<Model>());
+  using Change = typename Model::Change;
+  Model world_model = model;
+  auto before_step = [&](std::size_t step, Solver<Model>& solver, Model& world_model_now,
+                         typename Model::State& state, Rng& world, EpisodeResult& result) {
+    std::vector<Change> batch;
+    for (const ScheduledChange<Change>& entry : schedule) {
+      if (entry.step == step) batch.insert(batch.end(), entry.changes.begin(), entry.changes.end());
+    }
+    if (batch.empty()) return;
+    Model changed = world_model_now;
+    for (const Change& c : batch) changed.apply_change(c);
+    ChangeRecord record;
+    record.step = step;
+    bool deleted = false;
+    for (const Change& c : batch) deleted = deleted || has(changed.affected(c, state), Affected::deleted);
+    if (deleted) {
+      if constexpr (HasRelocation<Model>) {
+        state = changed.relocate(state, world);
+        record.true_state_moved = true;
+      } else {
+        detail::raise<LogicError>(
+            "abt::run_episode: a change at step " + std::to_string(step) +
+            " deletes the world's state, and the model has no relocate() to move it");
+      }
+    }
+    world_model_now = std::move(changed);
+    const auto wall_start = std::chrono::steady_clock::now();
+    const std::clock_t cpu_start = std::clock();
+    record.result = solver.apply_changes(batch, how);
+    record.wall_seconds = detail::seconds_since(wall_start);
+    record.cpu_seconds = detail::cpu_seconds_since(cpu_start);
+    result.changes.push_back(record);
+  };
+  return detail::run_episode_loop(world_model, options, run, seed, before_step);
 }
 
 }  // namespace abt

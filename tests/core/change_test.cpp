@@ -539,4 +539,71 @@ TEST(ApplyChanges, AModelFailureDuringRepairKeepsTheSurvivingParticles) {
   EXPECT_EQ(solver.stats().root_particles, 200U) << "reset to the initial belief";
 }
 
+// ---- changes during a simulated episode ----------------------------------------
+
+TEST(RunEpisodeWithChanges, AppliesEachStepsChangesToWorldAndSolver) {
+  const Walk model = exact_walk();
+  abt::RunOptions run;
+  run.max_steps = 12;
+  run.budget = abt::Budget::episodes(200);
+  const std::vector<abt::ScheduledChange<Walk::Change>> schedule{
+      {1, {{Kind::reward, 2, -2.0}}},
+      {3, {{Kind::block, 0, 0.0}, {Kind::block, 7, 0.0}}},
+      {3, {{Kind::noise, 4, 0.3}}},
+      {50, {{Kind::reward, 1, -2.0}}},  // after the end: never happens
+  };
+  for (std::uint64_t seed = 0; seed < 6; ++seed) {
+    const abt::EpisodeResult r =
+        abt::run_episode(model, walk_options(0), run, seed, std::span(schedule));
+    std::size_t expected = r.steps > 3 ? 2 : r.steps > 1 ? 1 : 0;
+    ASSERT_EQ(r.changes.size(), expected) << "seed " << seed;
+    if (expected >= 1) {
+      EXPECT_EQ(r.changes[0].step, 1U);
+      EXPECT_GE(r.changes[0].wall_seconds, 0.0);
+    }
+    if (expected == 2) {
+      EXPECT_EQ(r.changes[1].step, 3U);
+      EXPECT_GT(r.changes[1].result.states_affected, 0U);
+    }
+  }
+}
+
+TEST(RunEpisodeWithChanges, RebuildRerunsTheTreeWhereRepairKeepsIt) {
+  const Walk model = exact_walk();
+  abt::RunOptions run;
+  run.max_steps = 8;
+  run.budget = abt::Budget::episodes(300);
+  const std::vector<abt::ScheduledChange<Walk::Change>> schedule{{2, {{Kind::reward, 3, -3.0}}}};
+  const abt::EpisodeResult repaired =
+      abt::run_episode(model, walk_options(0), run, 5, std::span(schedule));
+  const abt::EpisodeResult rebuilt = abt::run_episode(
+      model, walk_options(0), run, 5, std::span(schedule), abt::ChangeHandling::rebuild);
+  ASSERT_EQ(repaired.changes.size(), 1U);
+  ASSERT_EQ(rebuilt.changes.size(), 1U);
+  EXPECT_EQ(repaired.changes[0].result.episodes_rerun, 0U);
+  EXPECT_GT(repaired.changes[0].result.episodes_kept, 0U);
+  EXPECT_GT(rebuilt.changes[0].result.episodes_rerun, 0U);
+  EXPECT_EQ(rebuilt.changes[0].result.episodes_kept, 0U);
+}
+
+TEST(RunEpisodeWithChanges, AWorldStateThatIsDeletedIsRelocated) {
+  // Block every cell but two: wherever the agent or goal stood, most runs see
+  // the world's state moved.
+  const Walk model = exact_walk();
+  abt::RunOptions run;
+  run.max_steps = 3;
+  run.budget = abt::Budget::episodes(50);
+  std::vector<Walk::Change> walls;
+  for (int c = 1; c < Walk::kCells - 1; ++c) walls.push_back({Kind::block, c, 0.0});
+  const std::vector<abt::ScheduledChange<Walk::Change>> schedule{{0, walls}};
+  std::size_t moved = 0;
+  for (std::uint64_t seed = 0; seed < 10; ++seed) {
+    const abt::EpisodeResult r =
+        abt::run_episode(model, walk_options(0), run, seed, std::span(schedule));
+    ASSERT_EQ(r.changes.size(), 1U);
+    moved += r.changes[0].true_state_moved;
+  }
+  EXPECT_GT(moved, 5U);
+}
+
 }  // namespace
