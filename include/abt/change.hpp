@@ -23,6 +23,15 @@
 ///   followed by observe leaves it (the conformance battery checks it). A state
 ///   that ends episodes is recognised by `is_terminal` alone.
 ///
+/// Optional: `double transition_probability(const State& s, const Action& a,
+/// const State& next) const`, P(next | s, a), for models with discrete
+/// transitions. With it, a step whose transition changed keeps its stored next
+/// state with probability min(1, P_new / P_old), and only otherwise draws a new
+/// one, from the part of the new distribution that the old one lacks (a
+/// maximal coupling: the result is distributed exactly as the new model says,
+/// and as few episodes as possible change). Without it the step is drawn
+/// again, and every later step of the episode with it.
+///
 /// Optional: `State relocate(const State&, Rng&) const` says where a state that
 /// a change deleted goes (the opponent pushed out of a new wall, say). The
 /// solver uses it for the current belief's particles whose state was deleted,
@@ -94,6 +103,12 @@ concept HasAffected = HasModelTypes<M> && HasChangeType<M> &&
 template <class M>
 concept ChangeableModel = GenerativeModel<M> && std::copyable<M> && HasApplyChange<M> &&
     HasAffected<M> && HasSplitDynamics<M>;
+
+template <class M>
+concept HasTransitionProbability = HasModelTypes<M> &&
+    requires(const M& m, const typename M::State& s, const typename M::Action& a) {
+  { m.transition_probability(s, a, s) } -> std::convertible_to<double>;
+};
 
 template <class M>
 concept HasRelocation = HasModelTypes<M> &&

@@ -372,7 +372,7 @@ class Solver {
           std::to_string(discount_) + " to " +
           std::to_string(static_cast<double>(changed.discount())) + "; it must stay the same");
     }
-    model_ = std::move(changed);
+    const Model previous = std::exchange(model_, std::move(changed));
     const std::size_t steps_before = model_steps_;
     auto flags_of = [&](const State& s) {
       Affected f = Affected::none;
@@ -392,7 +392,7 @@ class Solver {
       if (how == ChangeHandling::rebuild) {
         rebuild_tree(flags_of, result);
       } else {
-        repair_tree(affected_states, how, flags_of, result);
+        repair_tree(affected_states, how, previous, flags_of, result);
       }
     } catch (...) {
       keep_surviving_particles();
@@ -495,11 +495,12 @@ class Solver {
     s.histories = histories_.size();
     s.states = pool_.size();
     s.root_particles = histories_.size();
-    s.bytes =
-        pool_.bytes() + belief_nodes_.bytes() + action_nodes_.bytes() + actions_.bytes() +
-        edges_.bytes() + entries_.bytes() +
-        (histories_.capacity() + map_.capacity() + state_head_.capacity()) * sizeof(std::uint32_t) +
-        live_states_.capacity() / 8;
+    s.bytes = pool_.bytes() + belief_nodes_.bytes() + action_nodes_.bytes() + actions_.bytes() +
+              edges_.bytes() + entries_.bytes() +
+              (histories_.capacity() + map_.capacity() + state_head_.capacity() +
+               state_uses_.capacity()) *
+                  sizeof(std::uint32_t) +
+              live_states_.capacity() / 8;
     return s;
   }
 
@@ -599,6 +600,7 @@ class Solver {
     std::vector<std::uint32_t>().swap(histories_);
     std::vector<std::uint32_t>().swap(map_);
     std::vector<std::uint32_t>().swap(state_head_);
+    std::vector<std::uint32_t>().swap(state_uses_);
     std::vector<Affected>().swap(state_flags_);
     std::vector<bool>().swap(live_states_);
     pool_.reset();
@@ -629,9 +631,13 @@ class Solver {
 
   std::uint32_t push_entry_id(std::uint32_t state, std::uint32_t belief) {
     const std::uint32_t e = index(entries_.size());
-    if (state >= state_head_.size()) state_head_.resize(state + 1, kNone);
+    if (state >= state_head_.size()) {
+      state_head_.resize(state + 1, kNone);
+      state_uses_.resize(state + 1, 0);
+    }
     entries_.push_back(Entry{state, belief, kNone, state_head_[state], 0.0});
     state_head_[state] = e;
+    ++state_uses_[state];
     return e;
   }
 
@@ -969,11 +975,13 @@ class Solver {
     if (compact_pool) pool_.compact(live_states_, state_map);
     // The same-state links are rebuilt, newest first, without the dead entries.
     state_head_.assign(pool_.size(), kNone);
+    state_uses_.assign(pool_.size(), 0);
     for (std::size_t i = 0; i < entries_.size(); ++i) {
       Entry& e = entries_[i];
       if (compact_pool) e.state = state_map[e.state];
       e.next_same_state = state_head_[e.state];
       state_head_[e.state] = static_cast<std::uint32_t>(i);
+      ++state_uses_[e.state];
     }
     if (histories_.capacity() > 4096 && histories_.size() * 4 < histories_.capacity()) {
       histories_.shrink_to_fit();
@@ -1009,36 +1017,51 @@ class Solver {
 
   template <class FlagsOf>
   void repair_tree(const std::vector<std::uint32_t>& affected_states, ChangeHandling how,
-                   const FlagsOf& flags_of, ChangeResult& result) {
-    std::vector<std::uint32_t> starts;
+                   const Model& previous, const FlagsOf& flags_of, ChangeResult& result) {
+    // The episodes to look at, as marks on their first entries.
+    std::vector<bool> marked(entries_.size(), false);
     if (how == ChangeHandling::repair) {
-      for (std::uint32_t id : affected_states) {
-        for (std::uint32_t e = state_head_[id]; e != kNone; e = entries_[e].next_same_state) {
-          if (entries_[e].belief == kNone) continue;
+      // Walking a state's entries jumps about the tree; when the affected
+      // states hold a good part of it, one pass in order is faster.
+      std::size_t uses = 0;
+      for (std::uint32_t id : affected_states) uses += state_uses_[id];
+      if (uses * 8 < entries_.size()) {
+        for (std::uint32_t id : affected_states) {
+          for (std::uint32_t e = state_head_[id]; e != kNone; e = entries_[e].next_same_state) {
+            if (entries_[e].belief == kNone) continue;
+            ++result.entries_affected;
+            marked[episode_start(e)] = true;
+          }
+        }
+      } else {
+        std::uint32_t start = 0;
+        for (std::uint32_t e = 0; e < entries_.size(); ++e) {
+          const Entry& entry = entries_[e];
+          if (e == 0 || entries_[e - 1].action_node == kNone) start = e;
+          if (entry.belief == kNone || state_flags_[entry.state] == Affected::none) continue;
           ++result.entries_affected;
-          starts.push_back(episode_start(e));
+          marked[start] = true;
         }
       }
-      std::sort(starts.begin(), starts.end());
-      starts.erase(std::unique(starts.begin(), starts.end()), starts.end());
     } else {
       // The reference: every episode, every entry, asking the model again.
       for (std::uint32_t start : histories_) {
-        bool any = false;
         for (std::uint32_t i = start, last = episode_end(start); i <= last; ++i) {
           if (flags_of(pool_[entries_[i].state]) == Affected::none) continue;
           ++result.entries_affected;
-          any = true;
+          marked[start] = true;
         }
-        if (any) starts.push_back(start);
       }
     }
-    result.episodes_kept = histories_.size() - starts.size();
     std::vector<std::uint32_t> removed;
     std::vector<std::uint32_t> added;
     std::vector<State> deleted_roots;
-    for (std::uint32_t start : starts) {
-      const std::uint32_t moved_to = repair_episode(start, result, deleted_roots);
+    for (std::uint32_t start : histories_) {
+      if (!marked[start]) {
+        ++result.episodes_kept;
+        continue;
+      }
+      const std::uint32_t moved_to = repair_episode(start, previous, result, deleted_roots);
       if (moved_to == start) continue;
       removed.push_back(start);
       if (moved_to != kNone) added.push_back(moved_to);
@@ -1065,75 +1088,116 @@ class Solver {
   /// Repairs one episode (see apply_changes). Returns `start` when it was kept
   /// or mended in place, the start of its replacement, or kNone when it was
   /// dropped.
-  std::uint32_t repair_episode(std::uint32_t start, ChangeResult& result,
+  std::uint32_t repair_episode(std::uint32_t start, const Model& previous, ChangeResult& result,
                                std::vector<State>& deleted_roots) {
     const std::uint32_t last = episode_end(start);
-    auto flags = [&](std::uint32_t entry) { return state_flags_[entries_[entry].state]; };
-    bool relevant = has(flags(start), Affected::deleted) || leaf_affected(flags(last));
-    for (std::uint32_t j = start; j <= last && !relevant; ++j) {
-      const Affected f = flags(j);
-      relevant = (j < last && has(f, Affected::reward | Affected::transition)) ||
-                 (j > start && has(f, Affected::observation | Affected::deleted));
-    }
-    if (!relevant) {
-      ++result.episodes_kept;
-      return start;
-    }
-    ++result.episodes_repaired;
-    accumulate(start, last, -1);
-    if (has(flags(start), Affected::deleted)) {
+    if (has(state_flags_[entries_[start].state], Affected::deleted)) {
+      ++result.episodes_repaired;
+      ++result.episodes_removed;
+      accumulate(start, last, -1);
       deleted_roots.push_back(pool_[entries_[start].state]);
       kill(start, last);
-      ++result.episodes_removed;
       return kNone;
     }
 
+    // The repaired episode goes to scratch_, but only from its first
+    // difference with the stored one: until then the stored entries stand.
     scratch_.clear();
+    bool changed = false;   // some entry differs (a reward, at least)
+    bool path_same = true;  // the states and beliefs so far are the stored ones
+    auto emit = [&](const Entry& e, std::uint32_t j) {
+      if (!changed) {
+        const Entry& o = entries_[j];
+        if (j <= last && o.state == e.state && o.belief == e.belief &&
+            o.action_node == e.action_node && o.reward == e.reward) {
+          return;
+        }
+        changed = true;
+        for (std::uint32_t k = start; k < j; ++k) scratch_.push_back(entries_[k]);
+      }
+      if (j > last || entries_[j].state != e.state || entries_[j].belief != e.belief ||
+          entries_[j].action_node != e.action_node) {
+        path_same = false;
+      }
+      scratch_.push_back(e);
+    };
+    bool rerouted = false;
     std::uint32_t cur = entries_[start].state;
     std::uint32_t belief = kRoot;
-    bool same = true;  // the episode so far is the stored one, state for state
+    bool same = true;  // the current state is the stored one
     for (std::uint32_t j = start;; ++j) {
-      const Entry old = entries_[j];
-      const std::size_t depth = j - start;
+      const Entry& old = entries_[j];
       const Affected f = same ? state_flags_[cur] : Affected::none;
-      const State state = pool_[cur];
-      if ((!same || has(f, Affected::transition)) && model_.is_terminal(state)) {
-        scratch_.push_back(Entry{cur, belief, kNone, kNone, 0.0});
+      const bool last_entry = old.action_node == kNone;
+      if (same && f == Affected::none &&
+          (last_entry || state_flags_[entries_[j + 1].state] == Affected::none)) {
+        // Nothing here changed: the stored step stands.
+        if (changed) scratch_.push_back(old);
+        if (last_entry) break;
+        cur = entries_[j + 1].state;
+        belief = entries_[j + 1].belief;
+        continue;
+      }
+      const std::size_t depth = j - start;
+      if ((!same || has(f, Affected::transition)) && model_.is_terminal(pool_[cur])) {
+        emit(Entry{cur, belief, kNone, kNone, 0.0}, j);
         break;
       }
-      if (old.action_node == kNone) {
-        const double leaf = same && !leaf_affected(f) ? old.reward : leaf_value(state, depth);
-        scratch_.push_back(Entry{cur, belief, kNone, kNone, leaf});
+      if (last_entry) {
+        const double leaf =
+            same && !leaf_affected(f) ? old.reward : leaf_value(State(pool_[cur]), depth);
+        emit(Entry{cur, belief, kNone, kNone, leaf}, j);
         break;
       }
       const std::uint32_t an = old.action_node;
-      const Action& action = actions_[an];
       const Entry next_old = entries_[j + 1];
       const Affected next_flags = same ? state_flags_[next_old.state] : Affected::none;
       std::uint32_t next = next_old.state;
       std::uint32_t child = next_old.belief;
       double reward = old.reward;
-      if (!same || has(f, Affected::transition) || has(next_flags, Affected::deleted)) {
-        State s2 = model_.next_state(state, action, rng_);
-        const Observation o = model_.observe(s2, action, rng_);
-        reward = static_cast<double>(model_.reward(state, action, s2));
-        ++model_steps_;
-        child = child_for(an, key_of(o));
-        next = pool_.intern(s2);
-      } else {
+      const State state = pool_[cur];
+      const Action& action = actions_[an];
+      const bool redraw =
+          !same || has(f, Affected::transition) || has(next_flags, Affected::deleted);
+      bool keep = !redraw;
+      std::optional<State> drawn;
+      if (redraw) {
+        if constexpr (HasTransitionProbability<Model>) {
+          if (same) {
+            const State& stored = pool_[next_old.state];
+            const double p_new = has(next_flags, Affected::deleted)
+                                     ? 0.0
+                                     : probability(model_, state, action, stored);
+            const double p_old = probability(previous, state, action, stored);
+            keep = p_old > 0.0 && (p_new >= p_old || bernoulli(rng_, p_new / p_old));
+            if (!keep) drawn = draw_residual(previous, state, action);
+          }
+        }
+        if (!keep && !drawn) {
+          drawn = model_.next_state(state, action, rng_);
+          ++model_steps_;
+        }
+      }
+      if (keep) {
         if (has(f, Affected::reward)) {
           reward = static_cast<double>(model_.reward(state, action, pool_[next]));
         }
         if (has(next_flags, Affected::observation)) {
           child = child_for(an, key_of(model_.observe(pool_[next], action, rng_)));
         }
+      } else {
+        const Observation o = model_.observe(*drawn, action, rng_);
+        reward = static_cast<double>(model_.reward(state, action, *drawn));
+        child = child_for(an, key_of(o));
+        next = pool_.intern(*drawn);
       }
       check_reward(reward);
-      scratch_.push_back(Entry{cur, belief, an, kNone, reward});
+      emit(Entry{cur, belief, an, kNone, reward}, j);
       if (child != next_old.belief) {
         // Another branch: the episode ends at its belief, valued as a new leaf.
-        ++result.episodes_rerouted;
-        scratch_.push_back(Entry{next, child, kNone, kNone, leaf_value(pool_[next], depth + 1)});
+        rerouted = true;
+        emit(Entry{next, child, kNone, kNone, leaf_value(State(pool_[next]), depth + 1)}, j + 1);
+        path_same = false;
         break;
       }
       same = same && next == next_old.state;
@@ -1141,15 +1205,17 @@ class Solver {
       belief = child;
     }
 
-    bool in_place = scratch_.size() == last - start + 1;
-    for (std::size_t k = 0; in_place && k < scratch_.size(); ++k) {
-      const Entry& o = entries_[start + k];
-      const Entry& n = scratch_[k];
-      in_place = o.state == n.state && o.belief == n.belief && o.action_node == n.action_node;
+    if (!changed) {
+      ++result.episodes_kept;
+      return start;
     }
-    if (in_place) {
-      for (std::size_t k = 0; k < scratch_.size(); ++k)
+    ++result.episodes_repaired;
+    result.episodes_rerouted += rerouted;
+    accumulate(start, last, -1);
+    if (path_same && scratch_.size() == last - start + 1) {
+      for (std::size_t k = 0; k < scratch_.size(); ++k) {
         entries_[start + k].reward = scratch_[k].reward;
+      }
       accumulate(start, last, +1);
       return start;
     }
@@ -1162,6 +1228,34 @@ class Solver {
     }
     accumulate(first, index(entries_.size() - 1), +1);
     return first;
+  }
+
+  /// P(next | s, a) under `model`, checked.
+  static double probability(const Model& model, const State& s, const Action& a,
+                            const State& next) {
+    const double p = static_cast<double>(model.transition_probability(s, a, next));
+    if (!(p >= 0.0 && p <= 1.0 + 1e-9)) {
+      detail::raise<ModelError>(
+          "abt::Solver::apply_changes: the model's transition_probability() returned " +
+          std::to_string(p));
+    }
+    return p;
+  }
+
+  /// A next state from the part of the new transition distribution that the
+  /// old one lacks, (P_new - P_old)+, by rejection from P_new. When 1000 draws
+  /// find none (the two differ by a sliver), the last draw is taken as it is.
+  State draw_residual(const Model& previous, const State& s, const Action& a) {
+    State x = model_.next_state(s, a, rng_);
+    ++model_steps_;
+    for (int attempt = 0; attempt < 1000; ++attempt) {
+      const double p_new = probability(model_, s, a, x);
+      const double p_old = probability(previous, s, a, x);
+      if (p_old < p_new && bernoulli(rng_, 1.0 - p_old / p_new)) return x;
+      x = model_.next_state(s, a, rng_);
+      ++model_steps_;
+    }
+    return x;
   }
 
   /// Marks entries first..last dead; the next re-rooting drops them.
@@ -1341,6 +1435,7 @@ class Solver {
   std::vector<std::uint32_t> map_;         ///< reroot's renumbering, kept to reuse its memory
   std::vector<bool> live_states_;          ///< reroot's marks of the states still used
   std::vector<std::uint32_t> state_head_;  ///< per pool state: its newest entry, or kNone
+  std::vector<std::uint32_t> state_uses_;  ///< per pool state: entries indexed under it
   std::vector<Affected> state_flags_;      ///< apply_changes: the flags of each pool state
   std::vector<Entry> scratch_;             ///< apply_changes: the episode being repaired
 };

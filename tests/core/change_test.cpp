@@ -216,6 +216,20 @@ struct WalkWithoutRelocation : Walk {
   State relocate(const State&, Rng&) const = delete;
 };
 
+/// The same walk with its transition probabilities, so that a changed step
+/// keeps its stored next state when the new model allows it (the coupling).
+struct CoupledWalk : Walk {
+  double transition_probability(const State& s, const Action& a, const State& next) const {
+    if (a == 2) return next == State{s.pos, s.goal, true} ? 1.0 : 0.0;
+    if (next.done || next.goal != s.goal) return 0.0;
+    const int to = s.pos + (a == 0 ? -1 : 1);
+    const bool open = to >= 0 && to < kCells && !blocked[to];
+    if (!open) return next.pos == s.pos ? 1.0 : 0.0;
+    if (next.pos == s.pos) return slip[s.pos];
+    return next.pos == to ? 1.0 - slip[s.pos] : 0.0;
+  }
+};
+
 }  // namespace
 
 template <>
@@ -236,6 +250,8 @@ namespace {
 static_assert(abt::ChangeableModel<Walk>);
 static_assert(abt::HasRelocation<Walk>);
 static_assert(!abt::HasRelocation<WalkWithoutRelocation>);
+static_assert(abt::HasTransitionProbability<CoupledWalk>);
+static_assert(!abt::HasTransitionProbability<Walk>);
 
 using Kind = Walk::Change::Kind;
 template <class M>
@@ -377,6 +393,12 @@ TEST(ChangeProperty, RepairEqualsReferenceWithHeuristicLeaves) {
 TEST(ChangeProperty, RepairEqualsReferenceWithRolloutLeaves) {
   for (std::uint64_t seed = 1; seed <= 6; ++seed)
     run_property<Walk>(seed, abt::LeafValuation::rollout);
+}
+
+TEST(ChangeProperty, RepairEqualsReferenceWithTransitionProbabilities) {
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    run_property<CoupledWalk>(seed, abt::LeafValuation::heuristic);
+  }
 }
 
 TEST(ChangeProperty, RepairEqualsReferenceWithoutRelocation) {
@@ -537,6 +559,43 @@ TEST(ApplyChanges, AModelFailureDuringRepairKeepsTheSurvivingParticles) {
   EXPECT_THROW(solver.apply_changes(change), abt::ModelError);
   solver.check_consistency();
   EXPECT_EQ(solver.stats().root_particles, 200U) << "reset to the initial belief";
+}
+
+/// The share of stored moves from `cell` (towards an open cell) that stayed.
+template <class M>
+double stay_share(const abt::Solver<M>& solver, int cell, std::size_t& count) {
+  std::size_t stays = 0;
+  count = 0;
+  Inspector<M>::for_each_step(solver, [&](const auto& s, int a, double, const auto& next) {
+    if (s.pos != cell || a != 1) return;
+    ++count;
+    stays += next.pos == s.pos;
+  });
+  return count == 0 ? 0.0 : static_cast<double>(stays) / static_cast<double>(count);
+}
+
+TEST(ApplyChanges, CoupledRepairDrawsFromTheNewTransitionDistribution) {
+  // Cell 3's slip goes from 0.1 to 0.6: the stored moves right from cell 3
+  // must stay in place about 60% of the time after the repair, whether the
+  // coupling kept a stored move or drew a new one; and the moves that were
+  // already slips are all kept.
+  for (double slip : {0.6, 0.05}) {
+    abt::Solver<CoupledWalk> solver(CoupledWalk{}, walk_options(11));
+    solver.improve(abt::Budget::episodes(20000));
+    std::size_t before = 0;
+    const double share_before = stay_share(solver, 3, before);
+    ASSERT_GT(before, 2000U);
+    EXPECT_NEAR(share_before, 0.1, 0.03);
+    const std::vector<Walk::Change> change{{Kind::slip, 3, slip}};
+    const abt::ChangeResult r = solver.apply_changes(change);
+    std::size_t after = 0;
+    const double share_after = stay_share(solver, 3, after);
+    // Three standard errors of a share out of `after` samples.
+    EXPECT_NEAR(share_after, slip, 3.0 * std::sqrt(slip * (1.0 - slip) / after) + 0.01)
+        << "slip " << slip;
+    EXPECT_GT(r.episodes_kept, 0U);
+    solver.check_consistency();
+  }
 }
 
 // ---- changes during a simulated episode ----------------------------------------
