@@ -38,8 +38,10 @@
 /// and a simulator for the true state; without it such particles are replaced
 /// by copies of the surviving ones.
 ///
-/// Changes must leave `actions()` as it was for every history: the solver keeps
-/// the action nodes it has.
+/// The solver keeps the action nodes it has: a change that alters `actions()`
+/// (RockSample's `move_rock` moves SAMPLE to the rock's new cell) reaches only
+/// the belief nodes created after it, while the existing ones keep their list
+/// (and the model prices an action that is no longer legal).
 
 #include <concepts>
 #include <cstdint>

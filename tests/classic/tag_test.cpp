@@ -19,39 +19,55 @@ constexpr TagCell cell(int row, int col) {
 }
 
 TEST(Tag, MapHas29FreeCells) {
+  const Tag tag;
   int free = 0;
   for (int row = 0; row < Tag::kRows; ++row) {
-    for (int col = 0; col < Tag::kCols; ++col) free += Tag::is_free(row, col) ? 1 : 0;
+    for (int col = 0; col < Tag::kCols; ++col) free += tag.is_free(row, col) ? 1 : 0;
   }
   EXPECT_EQ(free, 29);
-  EXPECT_EQ(Tag::free_cells().size(), 29U);
-  for (const TagCell c : Tag::free_cells()) EXPECT_TRUE(Tag::is_free(c.row, c.col));
+  EXPECT_EQ(tag.free_cells().size(), 29U);
+  EXPECT_EQ(tag.free_cell_count(), 29);
+  for (const TagCell c : tag.free_cells()) EXPECT_TRUE(tag.is_free(c.row, c.col));
+  // Row-major, as TAPIR numbers its empty cells: sample_initial_state draws
+  // an index into this list.
+  for (std::size_t i = 1; i < tag.free_cells().size(); ++i) {
+    const TagCell a = tag.free_cells()[i - 1];
+    const TagCell b = tag.free_cells()[i];
+    EXPECT_TRUE(a.row < b.row || (a.row == b.row && a.col < b.col)) << i;
+  }
+  for (int row = 0; row < Tag::kRows; ++row) {
+    for (int col = 0; col < Tag::kCols; ++col) {
+      EXPECT_EQ(tag.is_free(row, col), Tag::is_free_in_standard_map(row, col));
+    }
+  }
 }
 
 TEST(Tag, TopRowsAreWallsExceptColumnsFiveToSeven) {
+  const Tag tag;
   for (int row = 0; row < 3; ++row) {
     for (int col = 0; col < Tag::kCols; ++col) {
-      EXPECT_EQ(Tag::is_free(row, col), col >= 5 && col <= 7) << row << ", " << col;
+      EXPECT_EQ(tag.is_free(row, col), col >= 5 && col <= 7) << row << ", " << col;
     }
   }
   for (int row = 3; row < 5; ++row) {
-    for (int col = 0; col < Tag::kCols; ++col) EXPECT_TRUE(Tag::is_free(row, col));
+    for (int col = 0; col < Tag::kCols; ++col) EXPECT_TRUE(tag.is_free(row, col));
   }
-  EXPECT_FALSE(Tag::is_free(-1, 5));
-  EXPECT_FALSE(Tag::is_free(5, 0));
-  EXPECT_FALSE(Tag::is_free(3, -1));
-  EXPECT_FALSE(Tag::is_free(3, 10));
+  EXPECT_FALSE(tag.is_free(-1, 5));
+  EXPECT_FALSE(tag.is_free(5, 0));
+  EXPECT_FALSE(tag.is_free(3, -1));
+  EXPECT_FALSE(tag.is_free(3, 10));
 }
 
 TEST(Tag, MovesStopAtWalls) {
-  EXPECT_EQ(Tag::moved(cell(3, 4), TagAction::kNorth), cell(3, 4));  // (2, 4) is a wall
-  EXPECT_EQ(Tag::moved(cell(3, 5), TagAction::kNorth), cell(2, 5));
-  EXPECT_EQ(Tag::moved(cell(0, 6), TagAction::kNorth), cell(0, 6));  // off the map
-  EXPECT_EQ(Tag::moved(cell(1, 7), TagAction::kEast), cell(1, 7));   // (1, 8) is a wall
-  EXPECT_EQ(Tag::moved(cell(3, 0), TagAction::kWest), cell(3, 0));
-  EXPECT_EQ(Tag::moved(cell(4, 9), TagAction::kSouth), cell(4, 9));
-  EXPECT_EQ(Tag::moved(cell(4, 9), TagAction::kWest), cell(4, 8));
-  EXPECT_EQ(Tag::moved(cell(4, 9), TagAction::kTag), cell(4, 9));
+  const Tag tag;
+  EXPECT_EQ(tag.moved(cell(3, 4), TagAction::kNorth), cell(3, 4));  // (2, 4) is a wall
+  EXPECT_EQ(tag.moved(cell(3, 5), TagAction::kNorth), cell(2, 5));
+  EXPECT_EQ(tag.moved(cell(0, 6), TagAction::kNorth), cell(0, 6));  // off the map
+  EXPECT_EQ(tag.moved(cell(1, 7), TagAction::kEast), cell(1, 7));   // (1, 8) is a wall
+  EXPECT_EQ(tag.moved(cell(3, 0), TagAction::kWest), cell(3, 0));
+  EXPECT_EQ(tag.moved(cell(4, 9), TagAction::kSouth), cell(4, 9));
+  EXPECT_EQ(tag.moved(cell(4, 9), TagAction::kWest), cell(4, 8));
+  EXPECT_EQ(tag.moved(cell(4, 9), TagAction::kTag), cell(4, 9));
 }
 
 TEST(Tag, MovingCostsOneEvenIntoAWall) {
@@ -119,8 +135,8 @@ TEST(Tag, InitialStatesAreUniformAndIndependent) {
   for (int i = 0; i < kDraws; ++i) {
     const TagState s = tag.sample_initial_state(rng);
     ASSERT_FALSE(s.tagged);
-    ASSERT_TRUE(Tag::is_free(s.robot.row, s.robot.col));
-    ASSERT_TRUE(Tag::is_free(s.opponent.row, s.opponent.col));
+    ASSERT_TRUE(tag.is_free(s.robot.row, s.robot.col));
+    ASSERT_TRUE(tag.is_free(s.opponent.row, s.opponent.col));
     ++robot[{s.robot.row, s.robot.col}];
     same += s.robot == s.opponent ? 1 : 0;
   }
@@ -133,8 +149,8 @@ TEST(Tag, InitialStatesAreUniformAndIndependent) {
 }
 
 /// The empirical distribution of the opponent's next cell from one state.
-std::map<std::pair<int, int>, double> opponent_moves(const TagState& s, TagAction action,
-                                                      int draws, std::uint64_t seed) {
+std::map<std::pair<int, int>, double> opponent_moves(const TagState& s, TagAction action, int draws,
+                                                     std::uint64_t seed) {
   const Tag tag;
   abt::Rng rng(seed);
   std::map<std::pair<int, int>, double> out;

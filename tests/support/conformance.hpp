@@ -34,11 +34,16 @@
 ///   copies compare equal;
 /// - `heuristic_value` is finite, when offered;
 /// - `observation_key` gives equal keys (with equal hashes) for equal
-///   observations, when offered.
+///   observations, when offered;
+/// - for a changeable model (`abt::ChangeableModel`, `abt/change.hpp`), the
+///   split dynamics agree with `step` draw for draw: from the same engine
+///   state, `next_state`, then `observe`, then `reward` give `step`'s result
+///   and leave the engine where `step` leaves it; the reward is finite.
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <utility>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -47,6 +52,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "abt/change.hpp"
 #include "abt/model.hpp"
 #include "abt/random.hpp"
 
@@ -127,8 +133,8 @@ class ModelConformance : public ::testing::Test {
         const auto& available = model_.actions(state);
         const auto count = static_cast<std::size_t>(std::ranges::size(available));
         if (count == 0) break;  // reported by NonTerminalStatesOfferActions
-        const Action action = std::ranges::begin(available)[static_cast<std::ptrdiff_t>(
-            uniform_index(rng, count))];
+        const Action action =
+            std::ranges::begin(available)[static_cast<std::ptrdiff_t>(uniform_index(rng, count))];
         auto result = model_.step(state, action, rng);
         actions_.push_back(action);
         observations_.push_back(result.observation);
@@ -301,11 +307,82 @@ TYPED_TEST_P(ModelConformance, ObservationKeyIsConsistent) {
   }
 }
 
+TYPED_TEST_P(ModelConformance, SplitDynamicsAgreeWithStep) {
+  using M = typename TestFixture::Model;
+  if constexpr (ChangeableModel<M>) {
+    const auto& model = this->model_;
+    for (std::size_t i = 0; i < this->states_.size(); ++i) {
+      const auto& state = this->states_[i];
+      if (model.is_terminal(state)) continue;
+      for (const auto& action : this->actions_of(state)) {
+        Rng whole(derive_seed(TestFixture::kSeed + 3, i));
+        Rng split = whole;
+        const auto expected = model.step(state, action, whole);
+        const auto next = model.next_state(state, action, split);
+        const auto observation = model.observe(next, action, split);
+        const double reward = model.reward(state, action, next);
+        EXPECT_TRUE(next == expected.next_state) << "state " << i << ": next_state differs";
+        EXPECT_TRUE(observation == expected.observation) << "state " << i << ": observe differs";
+        EXPECT_TRUE(std::isfinite(reward)) << "state " << i << ": reward " << reward;
+        if (!(std::isnan(reward) && std::isnan(expected.reward))) {
+          EXPECT_EQ(reward, expected.reward) << "state " << i << ": reward differs";
+        }
+        EXPECT_EQ(expected.terminal, static_cast<bool>(model.is_terminal(next))) << "state " << i;
+        EXPECT_TRUE(whole == split)
+            << "state " << i << ": next_state and observe leave the engine elsewhere than step";
+      }
+    }
+  } else {
+    GTEST_SKIP() << "the model is not an abt::ChangeableModel";
+  }
+}
+
+/// transition_probability, where offered, agrees with next_state: every drawn
+/// next state has a positive probability and turns up about as often as it
+/// says (within four standard errors over 400 draws from each state).
+TYPED_TEST_P(ModelConformance, TransitionProbabilityMatchesNextState) {
+  using M = typename TestFixture::Model;
+  if constexpr (ChangeableModel<M> && HasTransitionProbability<M>) {
+    const auto& model = this->model_;
+    constexpr int kDraws = 400;
+    for (std::size_t i = 0; i < this->states_.size(); i += 7) {
+      const auto& state = this->states_[i];
+      if (model.is_terminal(state)) continue;
+      for (const auto& action : this->actions_of(state)) {
+        Rng rng(derive_seed(TestFixture::kSeed + 5, i));
+        std::vector<std::pair<typename M::State, int>> seen;
+        for (int d = 0; d < kDraws; ++d) {
+          const auto next = model.next_state(state, action, rng);
+          auto it = std::find_if(seen.begin(), seen.end(),
+                                 [&](const auto& p) { return p.first == next; });
+          if (it == seen.end()) {
+            seen.emplace_back(next, 1);
+          } else {
+            ++it->second;
+          }
+        }
+        double total = 0.0;
+        for (const auto& [next, count] : seen) {
+          const double p = model.transition_probability(state, action, next);
+          total += p;
+          const double share = static_cast<double>(count) / kDraws;
+          EXPECT_GT(p, 0.0) << "state " << i << ": a drawn next state has probability 0";
+          EXPECT_NEAR(share, p, 4.0 * std::sqrt(p * (1.0 - p) / kDraws) + 1e-9)
+              << "state " << i << ": next_state's frequency and transition_probability differ";
+        }
+        EXPECT_LE(total, 1.0 + 1e-9) << "state " << i << ": probabilities sum above 1";
+      }
+    }
+  } else {
+    GTEST_SKIP() << "the model offers no transition_probability";
+  }
+}
+
 REGISTER_TYPED_TEST_SUITE_P(ModelConformance, DiscountIsInUnitInterval, RewardRangeIsOrdered,
                             WalksReachSeveralStates, InitialStateIsReproducibleFromCopiedRng,
                             StepIsReproducibleFromCopiedRng, RewardsAreFiniteAndInRange,
                             StepTerminalFlagMatchesIsTerminal, NonTerminalStatesOfferActions,
-                            HashAgreesWithEquality, HeuristicIsFinite,
-                            ObservationKeyIsConsistent);
+                            HashAgreesWithEquality, HeuristicIsFinite, ObservationKeyIsConsistent,
+                            SplitDynamicsAgreeWithStep, TransitionProbabilityMatchesNextState);
 
 }  // namespace abt::test
