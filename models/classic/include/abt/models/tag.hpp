@@ -244,8 +244,7 @@ class Tag {
   /// repaired steps whose outcome a change left alone): the robot's move is
   /// certain; the opponent stays with probability 0.2 and takes each of its
   /// four candidate moves with 0.2, a blocked one leaving it in place.
-  double transition_probability(const State& state, const Action& action,
-                                const State& next) const {
+  double transition_probability(const State& state, const Action& action, const State& next) const {
     if (state.tagged) return next == state ? 1.0 : 0.0;
     if (action == TagAction::kTag && state.robot == state.opponent) {
       return next == State{state.robot, state.opponent, true} ? 1.0 : 0.0;
@@ -254,7 +253,8 @@ class Tag {
     double p = next.opponent == state.opponent ? kOpponentStayProbability : 0.0;
     const double each = (1.0 - kOpponentStayProbability) / 4.0;
     for (std::uint64_t pick = 0; pick < 4; ++pick) {
-      if (moved(state.opponent, opponent_move(state.robot, state.opponent, pick)) == next.opponent) {
+      if (moved(state.opponent, opponent_move(state.robot, state.opponent, pick)) ==
+          next.opponent) {
         p += each;
       }
     }
