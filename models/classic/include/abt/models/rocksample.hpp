@@ -338,8 +338,7 @@ class RockSample {
   /// P(next | state, action): the transitions are deterministic, so 1 for
   /// `next_state`'s state and 0 for any other (abt/change.hpp: it lets the
   /// solver keep the repaired steps whose outcome a change left alone).
-  double transition_probability(const State& state, const Action& action,
-                                const State& next) const {
+  double transition_probability(const State& state, const Action& action, const State& next) const {
     return successor(state, action) == next ? 1.0 : 0.0;
   }
 
@@ -383,7 +382,6 @@ class RockSample {
   }
 
  public:
-
   /// The reward of `step`; it depends on `state` and `action` alone.
   double reward(const State& state, const Action& action, const State&) const {
     if (is_terminal(state)) return 0.0;
