@@ -185,7 +185,10 @@ TEST(TagChanges, AffectedFlagsOnHandPickedStates) {
   EXPECT_EQ(flags({cell(0, 5), cell(4, 6), false}), Affected::deleted);
   EXPECT_EQ(flags({cell(4, 6), cell(4, 6), true}), Affected::deleted);      // tagged there
   EXPECT_EQ(flags({cell(3, 5), cell(0, 5), false}), Affected::transition);  // robot west
-  EXPECT_EQ(flags({cell(0, 5), cell(4, 7), false}), Affected::transition);  // opponent east
+  // The opponent east of the wall: it flees the robot, into the wall only when
+  // the robot is east of it.
+  EXPECT_EQ(flags({cell(4, 9), cell(4, 7), false}), Affected::transition);
+  EXPECT_EQ(flags({cell(0, 5), cell(4, 7), false}), Affected::none);
   EXPECT_EQ(flags({cell(2, 6), cell(4, 0), false}), Affected::transition);  // robot north
   EXPECT_EQ(flags({cell(2, 5), cell(4, 0), false}), Affected::none);        // diagonal only
   EXPECT_EQ(flags({cell(4, 0), cell(3, 1), false}), Affected::none);        // far away

@@ -31,9 +31,10 @@
 /// What a change affects (`affected`), for a state (robot, opponent, tagged):
 /// - adding walls: a state whose robot or opponent stands in the rectangle is
 ///   `deleted` (tagged states too: they can only be reached on that cell);
-/// - otherwise, an untagged state whose robot or opponent is 4-adjacent to a
-///   cell of the rectangle gets `transition`: a move of either may be blocked
-///   or unblocked. Nothing else can differ: rewards depend only on the action
+/// - otherwise, an untagged state gets `transition` when its robot is
+///   4-adjacent to a cell of the rectangle, or when one of the opponent's four
+///   candidate moves (they depend on where the robot is) leads into it: a
+///   move may be blocked or unblocked. Nothing else can differ: rewards depend only on the action
 ///   and whether the two share a cell, the observation is a function of the
 ///   next state, terminal (tagged) states have no dynamics.
 /// `relocate` moves a robot or opponent that stands in a wall to a uniformly
@@ -174,6 +175,12 @@ class Tag {
   /// The cell one move away, or `cell` itself when that move is blocked (TAG
   /// does not move).
   constexpr TagCell moved(TagCell cell, TagAction action) const {
+    const TagCell to = neighbour(cell, action);
+    return is_free(to.row, to.col) ? to : cell;
+  }
+
+  /// The cell one move away, walls or not (off the map too); TAG stays.
+  static constexpr TagCell neighbour(TagCell cell, TagAction action) {
     int row = cell.row;
     int col = cell.col;
     switch (action) {
@@ -192,7 +199,6 @@ class Tag {
       case TagAction::kTag:
         break;
     }
-    if (!is_free(row, col)) return cell;
     return TagCell{static_cast<std::int8_t>(row), static_cast<std::int8_t>(col)};
   }
 
@@ -320,7 +326,14 @@ class Tag {
       return Affected::deleted;
     }
     if (state.tagged) return Affected::none;
-    if (touches(state.robot) || touches(state.opponent)) return Affected::transition;
+    if (touches(state.robot)) return Affected::transition;
+    // The opponent's moves change only where one of its candidate moves
+    // (which depend on where the robot is) leads into the rectangle.
+    for (std::uint64_t pick = 0; pick < 4; ++pick) {
+      const TagAction move = opponent_move(state.robot, state.opponent, pick);
+      const TagCell to = neighbour(state.opponent, move);
+      if (in(to.row, to.col)) return Affected::transition;
+    }
     return Affected::none;
   }
 
