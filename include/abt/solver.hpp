@@ -1018,8 +1018,8 @@ class Solver {
   template <class FlagsOf>
   void repair_tree(const std::vector<std::uint32_t>& affected_states, ChangeHandling how,
                    const Model& previous, const FlagsOf& flags_of, ChangeResult& result) {
-    // The episodes to look at, as marks on their first entries.
-    std::vector<bool> marked(entries_.size(), false);
+    // The episodes to look at, each with its first affected entry, ascending.
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> touched;
     if (how == ChangeHandling::repair) {
       // Walking a state's entries jumps about the tree; when the affected
       // states hold a good part of it, one pass in order is faster.
@@ -1030,9 +1030,13 @@ class Solver {
           for (std::uint32_t e = state_head_[id]; e != kNone; e = entries_[e].next_same_state) {
             if (entries_[e].belief == kNone) continue;
             ++result.entries_affected;
-            marked[episode_start(e)] = true;
+            touched.emplace_back(episode_start(e), e);
           }
         }
+        std::sort(touched.begin(), touched.end());
+        touched.erase(std::unique(touched.begin(), touched.end(),
+                                  [](const auto& a, const auto& b) { return a.first == b.first; }),
+                      touched.end());
       } else {
         std::uint32_t start = 0;
         for (std::uint32_t e = 0; e < entries_.size(); ++e) {
@@ -1040,7 +1044,7 @@ class Solver {
           if (e == 0 || entries_[e - 1].action_node == kNone) start = e;
           if (entry.belief == kNone || state_flags_[entry.state] == Affected::none) continue;
           ++result.entries_affected;
-          marked[start] = true;
+          if (touched.empty() || touched.back().first != start) touched.emplace_back(start, e);
         }
       }
     } else {
@@ -1049,19 +1053,16 @@ class Solver {
         for (std::uint32_t i = start, last = episode_end(start); i <= last; ++i) {
           if (flags_of(pool_[entries_[i].state]) == Affected::none) continue;
           ++result.entries_affected;
-          marked[start] = true;
+          if (touched.empty() || touched.back().first != start) touched.emplace_back(start, i);
         }
       }
     }
+    result.episodes_kept = histories_.size() - touched.size();
     std::vector<std::uint32_t> removed;
     std::vector<std::uint32_t> added;
     std::vector<State> deleted_roots;
-    for (std::uint32_t start : histories_) {
-      if (!marked[start]) {
-        ++result.episodes_kept;
-        continue;
-      }
-      const std::uint32_t moved_to = repair_episode(start, previous, result, deleted_roots);
+    for (const auto& [start, from] : touched) {
+      const std::uint32_t moved_to = repair_episode(start, from, previous, result, deleted_roots);
       if (moved_to == start) continue;
       removed.push_back(start);
       if (moved_to != kNone) added.push_back(moved_to);
@@ -1085,12 +1086,12 @@ class Solver {
     if (how == ChangeHandling::replay) recompute_statistics();
   }
 
-  /// Repairs one episode (see apply_changes). Returns `start` when it was kept
-  /// or mended in place, the start of its replacement, or kNone when it was
-  /// dropped.
-  std::uint32_t repair_episode(std::uint32_t start, const Model& previous, ChangeResult& result,
-                               std::vector<State>& deleted_roots) {
-    const std::uint32_t last = episode_end(start);
+  /// Repairs one episode (see apply_changes), whose first affected entry is
+  /// `from`. Returns `start` when it was kept or mended in place, the start of
+  /// its replacement, or kNone when it was dropped.
+  std::uint32_t repair_episode(std::uint32_t start, std::uint32_t from, const Model& previous,
+                               ChangeResult& result, std::vector<State>& deleted_roots) {
+    const std::uint32_t last = episode_end(from);
     if (has(state_flags_[entries_[start].state], Affected::deleted)) {
       ++result.episodes_repaired;
       ++result.episodes_removed;
@@ -1122,10 +1123,13 @@ class Solver {
       scratch_.push_back(e);
     };
     bool rerouted = false;
-    std::uint32_t cur = entries_[start].state;
-    std::uint32_t belief = kRoot;
+    // Entries before `from` hold no affected state; the step into `from`
+    // is the first that may differ.
+    const std::uint32_t first = from > start ? from - 1 : start;
+    std::uint32_t cur = entries_[first].state;
+    std::uint32_t belief = entries_[first].belief;
     bool same = true;  // the current state is the stored one
-    for (std::uint32_t j = start;; ++j) {
+    for (std::uint32_t j = first;; ++j) {
       const Entry& old = entries_[j];
       const Affected f = same ? state_flags_[cur] : Affected::none;
       const bool last_entry = old.action_node == kNone;
@@ -1220,14 +1224,14 @@ class Solver {
       return start;
     }
     kill(start, last);
-    const std::uint32_t first = index(entries_.size());
+    const std::uint32_t copy = index(entries_.size());
     for (const Entry& n : scratch_) {
       const std::uint32_t e = push_entry_id(n.state, n.belief);
       entries_[e].action_node = n.action_node;
       entries_[e].reward = n.reward;
     }
-    accumulate(first, index(entries_.size() - 1), +1);
-    return first;
+    accumulate(copy, index(entries_.size() - 1), +1);
+    return copy;
   }
 
   /// P(next | s, a) under `model`, checked.
