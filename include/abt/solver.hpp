@@ -116,8 +116,8 @@ enum class ChangeHandling {
   /// every node's statistics are recomputed from the stored episodes. Same
   /// result as `repair` (up to rounding), much slower.
   replay,
-  /// The baseline: the tree is discarded and as many episodes are sampled again
-  /// from the (repaired) root particles.
+  /// The baseline: the tree is discarded and every episode runs again from
+  /// the state it started from (deleted ones replaced).
   rebuild,
 };
 
@@ -798,8 +798,11 @@ class Solver {
 
   /// One episode: descend by UCB from a sampled root state, expand one new
   /// belief, value it, and back the discounted returns up the episode.
-  void run_one_episode() {
-    State s = at_initial_belief_ ? model_.sample_initial_state(rng_) : sample_root_state();
+  /// `start`: the state to start from; null, one sampled from the root.
+  void run_one_episode(const State* start = nullptr) {
+    State s = start != nullptr     ? *start
+              : at_initial_belief_ ? model_.sample_initial_state(rng_)
+                                   : sample_root_state();
     const std::uint32_t first = index(entries_.size());
     histories_.push_back(first);
     push_entry(s, kRoot);
@@ -1291,28 +1294,39 @@ class Solver {
     }
   }
 
-  /// `rebuild`: the root keeps its particles (deleted ones replaced), the tree
-  /// goes, and as many episodes as it held are sampled again.
+  /// `rebuild`: the tree goes, and every episode runs again from the state
+  /// it started from. The root's particles that had no episode stay; deleted
+  /// ones are replaced as `repair` replaces them. Before the first `update`
+  /// the root is the initial belief: it is sampled again, and as many
+  /// episodes run from it.
   template <class FlagsOf>
   void rebuild_tree(const FlagsOf& flags_of, ChangeResult& result) {
-    std::size_t episodes = 0;
-    std::vector<State> kept;
+    std::vector<State> starts;
+    std::vector<State> particles;
     std::vector<State> deleted;
+    std::size_t episodes = 0;
     for (std::uint32_t start : histories_) {
       const Entry& e = entries_[start];
+      const State& s = pool_[e.state];
       episodes += e.action_node != kNone;
-      (has(state_flags_[e.state], Affected::deleted) ? deleted : kept).push_back(pool_[e.state]);
+      if (has(state_flags_[e.state], Affected::deleted)) {
+        deleted.push_back(s);
+      } else {
+        (e.action_node != kNone ? starts : particles).push_back(s);
+      }
     }
     result.episodes_removed = histories_.size();
     if (at_initial_belief_) {
       reset();
-    } else {
-      clear_storage();
-      belief_nodes_.push_back(BeliefNode{});
-      for (const State& s : kept) add_particle(s);
-      resample_deleted(deleted, flags_of, result);
+      if (episodes > 0) result.episodes_rerun = improve(Budget::episodes(episodes)).episodes;
+      return;
     }
-    if (episodes > 0) result.episodes_rerun = improve(Budget::episodes(episodes)).episodes;
+    clear_storage();
+    belief_nodes_.push_back(BeliefNode{});
+    for (const State& s : particles) add_particle(s);
+    resample_deleted(deleted, flags_of, result);
+    for (const State& s : starts) run_one_episode(&s);
+    result.episodes_rerun = starts.size();
   }
 
   /// After a model exception in a repair: keeps only the root's particles that

@@ -13,6 +13,7 @@
 #include <functional>
 #include <span>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "abt/abt.hpp"
@@ -505,6 +506,35 @@ TEST(ApplyChanges, RebuildKeepsTheRootParticlesAndRerunsAsManyEpisodes) {
   const std::vector<Walk::Change> change{{Kind::reward, 1, -2.0}};
   const abt::ChangeResult r = solver.apply_changes(change, abt::ChangeHandling::rebuild);
   EXPECT_EQ(r.episodes_rerun, 300U);
+  solver.check_consistency();
+  expect_rewards_current(solver);
+}
+
+TEST(ApplyChanges, RebuildAfterAnUpdateRunsEachEpisodeAgainFromItsStart) {
+  abt::Solver<Walk> solver(exact_walk(), walk_options(12));
+  solver.improve(abt::Budget::episodes(600));
+  Walk::State s0;
+  for (const Walk::State& s : solver.root_particles()) {
+    if (s.pos <= 5 && s.goal != s.pos + 1) s0 = s;
+  }
+  abt::Rng rng(2);
+  const auto st = solver.model().step(s0, 1, rng);
+  ASSERT_NE(solver.update(1, st.observation).status, abt::UpdateStatus::depleted);
+  solver.improve(abt::Budget::episodes(400));
+  const auto before = solver.root_particles();
+  const std::vector<Walk::Change> change{{Kind::reward, st.observation.pos, -2.0}};
+  const abt::ChangeResult r = solver.apply_changes(change, abt::ChangeHandling::rebuild);
+  EXPECT_GT(r.episodes_rerun, 400U);
+  EXPECT_EQ(r.episodes_removed, before.size());
+  EXPECT_EQ(r.root_particles, before.size()) << "as many histories as before, no more";
+  auto after = solver.root_particles();
+  auto sorted = before;
+  auto key = [](const Walk::State& a, const Walk::State& b) {
+    return std::tie(a.pos, a.goal, a.done) < std::tie(b.pos, b.goal, b.done);
+  };
+  std::sort(sorted.begin(), sorted.end(), key);
+  std::sort(after.begin(), after.end(), key);
+  EXPECT_EQ(after, sorted) << "the same start states";
   solver.check_consistency();
   expect_rewards_current(solver);
 }
