@@ -13,6 +13,7 @@ abt_add_gtest(NAME abt_sar_tests
     scenario_test.cpp
     victim_search_test.cpp
     conformance_test.cpp
+    changes_test.cpp
     world_test.cpp
     detector_test.cpp
     autopilot_test.cpp

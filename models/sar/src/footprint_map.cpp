@@ -245,6 +245,17 @@ double FootprintMap::overlap(const Footprint& footprint) const {
   return cell == kNoCell ? 1.0 : static_cast<double>(seen_[cell]);
 }
 
+std::size_t FootprintMap::cells_under(const Footprint& footprint) const {
+  require_finite_corners(footprint, "cells_under");
+  std::uint64_t area = 0;
+  scan(footprint, [&](std::size_t r, std::size_t first, std::size_t last) {
+    const std::size_t base = r * (columns_ + 1);
+    area += area_prefix_[base + last + 1] - area_prefix_[base + first];
+  });
+  if (area > 0) return static_cast<std::size_t>(area);
+  return centre_cell(footprint) == kNoCell ? 0 : 1;
+}
+
 void FootprintMap::mark_seen(const Footprint& footprint) {
   require_finite_corners(footprint, "mark_seen");
   bool covered = false;

@@ -488,9 +488,88 @@ octomap::OcTreeKey key_of(int x, int y, int z) {
                             static_cast<octomap::key_type>(z + kKeyOffset));
 }
 
+/// The keys (relative to the origin) of the voxels a box reaches into, for
+/// box_voxels and with_box. Allocates only to report a failure: the model's
+/// change tests call it for every state they flag.
+std::array<std::pair<int, int>, 3> reach_keys(const Box& box, double resolution,
+                                              std::string_view where) {
+  static constexpr std::array<const char*, 3> kAxis{"x", "y", "z"};
+  if (!box.min.allFinite()) {
+    fail(std::string(where) + ".min: must be finite, got " + detail::format_point(box.min));
+  }
+  if (!box.max.allFinite()) {
+    fail(std::string(where) + ".max: must be finite, got " + detail::format_point(box.max));
+  }
+  for (int axis = 0; axis < 3; ++axis) {
+    if (box.min[axis] > box.max[axis]) {
+      fail(std::string(where) + ".max." + kAxis[axis] + ": must be at least min." + kAxis[axis] +
+           " (" + detail::format_number(box.min[axis]) + "), got " +
+           detail::format_number(box.max[axis]));
+    }
+  }
+  // A face within 1e-9 voxels of a voxel boundary is on it: 0.3 / 0.1 is a
+  // little above 3, and the voxel below 0.3 is not reached.
+  constexpr double kOnFace = 1e-9;
+  const double factor = 1.0 / resolution;
+  std::array<std::pair<int, int>, 3> keys{};
+  double count = 1.0;
+  for (int axis = 0; axis < 3; ++axis) {
+    const double k0 = std::floor(box.min[axis] * factor + kOnFace);
+    const double k1 = std::max(k0, std::ceil(box.max[axis] * factor - kOnFace) - 1.0);
+    if (k0 < -kKeyOffset || k1 > kKeyOffset - 1) {
+      const double range = kKeyOffset * resolution;
+      fail(std::string(where) + ": lies outside the map's range [" + detail::format_number(-range) +
+           ", " + detail::format_number(range) + ") m at resolution " +
+           detail::format_number(resolution));
+    }
+    keys[axis] = {static_cast<int>(k0), static_cast<int>(k1)};
+    count *= k1 - k0 + 1.0;
+  }
+  if (count > static_cast<double>(OccupancyMap::kMaxSceneVoxels)) {
+    fail(std::string(where) + ": spans more than " + std::to_string(OccupancyMap::kMaxSceneVoxels) +
+         " voxels at resolution " + detail::format_number(resolution));
+  }
+  return keys;
+}
+
 }  // namespace
 
 OccupancyMap::OccupancyMap() = default;
+
+VoxelBlock OccupancyMap::box_voxels(const Box& box, std::string_view where) const {
+  const double res = resolution();
+  const std::array<std::pair<int, int>, 3> keys = reach_keys(box, res, where);
+  VoxelBlock block;
+  block.voxels = 1;
+  for (int axis = 0; axis < 3; ++axis) {
+    // As Impl::lower and upper compute a voxel's faces.
+    block.min[axis] = static_cast<double>(keys[axis].first) * res;
+    block.max[axis] = static_cast<double>(keys[axis].second + 1) * res;
+    block.voxels *= static_cast<std::size_t>(keys[axis].second - keys[axis].first + 1);
+  }
+  return block;
+}
+
+OccupancyMap OccupancyMap::with_box(const Box& box, std::string_view where) const {
+  const double res = resolution();
+  const std::array<std::pair<int, int>, 3> keys = reach_keys(box, res, where);
+  // A copy: the shared tree (and every map holding it) stays as it was.
+  auto tree = impl_ != nullptr ? std::make_unique<octomap::OcTree>(*impl_->tree)
+                               : std::make_unique<octomap::OcTree>(res);
+  const float occupied = tree->getClampingThresMaxLog();
+  for (int x = keys[0].first; x <= keys[0].second; ++x) {
+    for (int y = keys[1].first; y <= keys[1].second; ++y) {
+      for (int z = keys[2].first; z <= keys[2].second; ++z) {
+        tree->setNodeValue(key_of(x, y, z), occupied, /*lazy_eval=*/true);
+      }
+    }
+  }
+  tree->updateInnerOccupancy();
+  tree->prune();
+  OccupancyMap map;
+  map.impl_ = std::make_shared<const Impl>(std::move(tree));
+  return map;
+}
 
 OccupancyMap OccupancyMap::from_scene(const Scene& scene) {
   const double res = scene.resolution;

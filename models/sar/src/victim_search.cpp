@@ -1,12 +1,14 @@
 #include "abt/sar/victim_search.hpp"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <limits>
 #include <string>
 #include <type_traits>
 #include <utility>
+#include <variant>
 
 #include "abt/errors.hpp"
 #include "abt/sar/detail/format.hpp"
@@ -16,6 +18,22 @@ namespace {
 
 /// A tolerance for "at the altitude limit": setpoints are sums of steps.
 constexpr double kAltitudeSlack = 1e-9;
+
+/// How far, in standard deviations, the change tests reach for the position
+/// noise of a step: a draw beyond it on an axis has probability 1.2e-15.
+constexpr double kNoiseReach = 8.0;
+
+/// Widening of the UAV's radius in the change tests (m), so that the
+/// occupancy map's rounding never decides against a flag.
+double contact_slack(double resolution) { return 1e-6 * (1.0 + resolution); }
+
+/// Squared distance between the boxes [low, high] and [block_low, block_high];
+/// 0 when they meet.
+inline double box_distance2(const Eigen::Vector3d& low, const Eigen::Vector3d& high,
+                            const Eigen::Vector3d& block_low, const Eigen::Vector3d& block_high) {
+  const Eigen::Array3d gap = (block_low - high).array().max((low - block_high).array()).max(0.0);
+  return gap.square().sum();
+}
 
 void require(bool ok, std::string_view where, const char* field, const std::string& what) {
   if (!ok) detail::raise<InvalidArgument>(std::string(where) + "." + field + ": " + what);
@@ -123,7 +141,15 @@ VictimSearchModel::VictimSearchModel(SearchProblem problem) : problem_(std::move
   explored_ = problem_.seen->seen_cells() == problem_.seen->area_cells();
   confidence_ = set.confidence_model();
   extent_at_top_ = footprint_extent(problem_.camera, set.z_max);
+  yaw_cos_ = std::cos(set.yaw);
+  yaw_sin_ = std::sin(set.yaw);
   unit_footprint_ = project_footprint(problem_.camera, {0.0, 0.0, 1.0}, set.yaw);
+  unit_low_ = unit_footprint_.corners[0];
+  unit_high_ = unit_footprint_.corners[0];
+  for (const Eigen::Vector2d& c : unit_footprint_.corners) {
+    unit_low_ = unit_low_.cwiseMin(c);
+    unit_high_ = unit_high_.cwiseMax(c);
+  }
   // l_FOV along the body axes, per metre of height: the footprint at yaw 0 is
   // in body coordinates, the camera's own mounting yaw included.
   const Footprint body = project_footprint(problem_.camera, {0.0, 0.0, 1.0}, 0.0);
@@ -179,8 +205,8 @@ Eigen::Vector3d VictimSearchModel::displacement(Move a, double z) const {
       step_body.x() = -unit_span_.x() * keep;
       break;
   }
-  const double c = std::cos(set.yaw);
-  const double s = std::sin(set.yaw);
+  const double c = yaw_cos_;
+  const double s = yaw_sin_;
   return {c * step_body.x() - s * step_body.y(), s * step_body.x() + c * step_body.y(), 0.0};
 }
 
@@ -254,11 +280,13 @@ VictimSearchModel::State VictimSearchModel::sample_initial_state(Rng& rng) const
   return with_detection(s);
 }
 
-bool VictimSearchModel::is_terminal(const State& s) const {
+bool VictimSearchModel::ends(const State& s) const {
   const SearchSettings& set = problem_.settings;
   return s.crashed || (s.detected && s.confidence >= set.threshold) ||
-         static_cast<double>(s.steps) * set.time_step >= set.max_time || explored_;
+         static_cast<double>(s.steps) * set.time_step >= set.max_time;
 }
+
+bool VictimSearchModel::is_terminal(const State& s) const { return ends(s) || explored_; }
 
 VictimSearchModel::Observation VictimSearchModel::observe(const State& next, Move a,
                                                           Rng& rng) const {
@@ -277,8 +305,7 @@ VictimSearchModel::Observation VictimSearchModel::observe(const State& next, Mov
   return o;
 }
 
-Step<VictimSearchModel::State, VictimSearchModel::Observation> VictimSearchModel::step(
-    const State& s, Move a, Rng& rng) const {
+VictimSearchModel::State VictimSearchModel::next_state(const State& s, Move a, Rng& rng) const {
   const SearchSettings& set = problem_.settings;
   State next = s;
   next.steps = s.steps + 1;
@@ -297,8 +324,11 @@ Step<VictimSearchModel::State, VictimSearchModel::Observation> VictimSearchModel
   next.z = target.z();
   next.crashed =
       !problem_.occupancy.empty() && problem_.occupancy.path_blocked(here, target, set.uav_radius);
-  next = with_detection(next);
+  return with_detection(next);
+}
 
+double VictimSearchModel::reward(const State& /*s*/, Move a, const State& next) const {
+  const SearchSettings& set = problem_.settings;
   RewardInputs in;
   in.crashed = next.crashed;
   in.out_of_region = next.out_of_region;
@@ -316,12 +346,231 @@ Step<VictimSearchModel::State, VictimSearchModel::Observation> VictimSearchModel
     in.victim_distance = next.victim_present
                              ? std::abs(next.x - next.victim_x) + std::abs(next.y - next.victim_y)
                              : 0.0;
-    in.overlap = problem_.seen->overlap(footprint_at(target));
+    in.overlap = problem_.seen->overlap(footprint_at({next.x, next.y, next.z}));
   }
-  const double r = reward(set.reward, in);
+  return sar::reward(set.reward, in);
+}
+
+Step<VictimSearchModel::State, VictimSearchModel::Observation> VictimSearchModel::step(
+    const State& s, Move a, Rng& rng) const {
+  State next = next_state(s, a, rng);
   Observation o = observe(next, a, rng);
+  const double r = reward(s, a, next);
   const bool terminal = is_terminal(next);
   return {std::move(next), std::move(o), r, terminal};
+}
+
+// ---- model changes ----
+
+void VictimSearchModel::apply_change(const Change& change) {
+  if (const auto* obstacle = std::get_if<ObstacleFound>(&change)) {
+    add_obstacle(*obstacle);
+  } else {
+    add_seen(std::get<GroundSeen>(change));
+  }
+}
+
+void VictimSearchModel::add_obstacle(const ObstacleFound& change) {
+  const Box& box = change.box;
+  const std::string where =
+      "ObstacleFound" + (box.name.empty() ? std::string() : " '" + box.name + "'") + ".box";
+  // Validates the corners and the map's range before anything changes.
+  (void)problem_.occupancy.box_voxels(box, where);
+  // The UAV flies inside the area (noise may carry it a few centimetres
+  // out); a box that cannot come within its radius of the area's bounding
+  // box is a mistake of the caller's frame, not an obstacle of this search.
+  const double reach = problem_.settings.uav_radius;
+  const bool away = box.max.x() < area_min_.x() - reach || box.min.x() > area_max_.x() + reach ||
+                    box.max.y() < area_min_.y() - reach || box.min.y() > area_max_.y() + reach;
+  if (away) {
+    detail::raise<InvalidArgument>(
+        where + ": " + detail::format_point(box.min) + " to " + detail::format_point(box.max) +
+        " lies outside the survey area (x in [" + detail::format_number(area_min_.x()) + ", " +
+        detail::format_number(area_max_.x()) + "], y in [" + detail::format_number(area_min_.y()) +
+        ", " + detail::format_number(area_max_.y()) + "]) widened by the UAV's radius");
+  }
+  // A new map: copies of this model keep the tree they share.
+  problem_.occupancy = problem_.occupancy.with_box(box, where);
+}
+
+void VictimSearchModel::add_seen(const GroundSeen& change) {
+  const Footprint& f = change.footprint;
+  for (std::size_t i = 0; i < f.corners.size(); ++i) {
+    if (!f.corners[i].allFinite()) {
+      detail::raise<InvalidArgument>("GroundSeen.footprint.corners[" + std::to_string(i) +
+                                     "]: must be finite, got " +
+                                     detail::format_point(f.corners[i]));
+    }
+  }
+  if (problem_.seen->cells_under(f) == 0) {
+    detail::raise<InvalidArgument>(
+        "GroundSeen.footprint: " + detail::format_point(f.corners[0]) + ", " +
+        detail::format_point(f.corners[1]) + ", " + detail::format_point(f.corners[2]) + ", " +
+        detail::format_point(f.corners[3]) + " covers no cell of the survey area");
+  }
+  // Copy on write: the map the model was given (and copies of the model)
+  // keep what they had.
+  auto seen = std::make_shared<FootprintMap>(*problem_.seen);
+  seen->mark_seen(f);
+  const bool explored = seen->seen_cells() == seen->area_cells();
+  problem_.seen = std::move(seen);
+  explored_ = explored;
+}
+
+Affected VictimSearchModel::affected(const Change& change, const State& s) const {
+  if (const auto* obstacle = std::get_if<ObstacleFound>(&change)) {
+    return obstacle_affects(*obstacle, s);
+  }
+  return seen_affects(std::get<GroundSeen>(change), s);
+}
+
+Affected VictimSearchModel::obstacle_affects(const ObstacleFound& change, const State& s) const {
+  const SearchSettings& set = problem_.settings;
+  // The new voxels fill this block exactly, so the distance to it is the
+  // distance to the nearest new voxel.
+  const VoxelBlock block = problem_.occupancy.box_voxels(change.box, "ObstacleFound.box");
+  const double r = set.uav_radius + contact_slack(problem_.occupancy.resolution());
+  const double r2 = r * r;
+  const Eigen::Vector3d p{s.x, s.y, s.z};
+  // The displacements of the six moves (hover is the point itself).
+  const Eigen::Vector3d forward = displacement(Move::forward, s.z);
+  const Eigen::Vector3d right = displacement(Move::right, s.z);
+  const Eigen::Vector3d climb{0.0, 0.0, set.climb_step};
+  const double margin = kNoiseReach * set.position_noise;
+  // Most states are far from the change: the box around every move and the
+  // noise, and nothing else, rules them out.
+  const Eigen::Vector3d all = forward.cwiseAbs().cwiseMax(right.cwiseAbs()).cwiseMax(climb) +
+                              Eigen::Vector3d::Constant(margin);
+  if (box_distance2(p - all, p + all, block.min, block.max) > r2) return Affected::none;
+
+  // Every arrival here flies a path that ends within the radius: a crash.
+  if (!s.crashed && box_distance2(p, p, block.min, block.max) <= r2) return Affected::deleted;
+  const std::array<Eigen::Vector3d, 6> moves = {forward, -forward, right, -right, climb, -climb};
+  // Whether some move's segment, its bounding box widened by `widening`,
+  // comes within r of the block.
+  const auto reaches = [&](double widening) {
+    const Eigen::Vector3d widen = Eigen::Vector3d::Constant(widening);
+    for (const Eigen::Vector3d& d : moves) {
+      const Eigen::Vector3d end = p + d;
+      if (box_distance2(p.cwiseMin(end) - widen, p.cwiseMax(end) + widen, block.min, block.max) <=
+          r2) {
+        return true;
+      }
+    }
+    return false;
+  };
+  Affected flags = Affected::none;
+  // o_obs of an arrival in s: the action's full displacement, no noise (a
+  // crashed arrival reports an obstacle whatever the map).
+  if (!s.crashed && reaches(0.0)) flags |= Affected::observation;
+  // A step from s: the setpoint (or s itself, held) plus the noise, its
+  // altitude clamped towards s's; the path may now crash, paid r_crash.
+  if (!is_terminal(s) && reaches(margin)) {
+    flags |= Affected::transition | Affected::reward;
+  }
+  return flags;
+}
+
+Affected VictimSearchModel::seen_affects(const GroundSeen& change, const State& s) const {
+  // Terminal by its own flags and time: no step leaves it, before or after.
+  if (ends(s)) return Affected::none;
+  // The map covers the area now: s is terminal (if the map covered it before
+  // the change, s was terminal then too, and a repair finds nothing to do).
+  if (explored_) return Affected::transition | Affected::heuristic;
+
+  const SearchSettings& set = problem_.settings;
+  // The cells the change marked have centres in its footprint's bounding box
+  // (or under its centre, within half a cell); the cells a next footprint's
+  // eps reads, likewise. They can meet only if the boxes come within a cell.
+  const Footprint& f = change.footprint;
+  Eigen::Vector2d changed_low = f.corners[0];
+  Eigen::Vector2d changed_high = f.corners[0];
+  for (const Eigen::Vector2d& c : f.corners) {
+    changed_low = changed_low.cwiseMin(c);
+    changed_high = changed_high.cwiseMax(c);
+  }
+  const double cell = 1.01 * problem_.seen->cell_size();
+
+  // The next positions: one horizontal move, or a climb step (clamped to the
+  // limits), plus the noise; their footprints scale with the altitude.
+  const double margin = kNoiseReach * set.position_noise;
+  const Eigen::Vector3d forward = displacement(Move::forward, s.z);
+  const Eigen::Vector3d right = displacement(Move::right, s.z);
+  const Eigen::Vector2d reach{std::max(std::abs(forward.x()), std::abs(right.x())) + margin,
+                              std::max(std::abs(forward.y()), std::abs(right.y())) + margin};
+  const double z_low = std::clamp(s.z - set.climb_step - margin, set.z_min, set.z_max);
+  const double z_high = std::clamp(s.z + set.climb_step + margin, set.z_min, set.z_max);
+  const Eigen::Vector2d here{s.x, s.y};
+  const Eigen::Vector2d next_low = here - reach + (z_low * unit_low_).cwiseMin(z_high * unit_low_);
+  const Eigen::Vector2d next_high =
+      here + reach + (z_low * unit_high_).cwiseMax(z_high * unit_high_);
+  const bool meets =
+      next_low.x() <= changed_high.x() + cell && next_high.x() >= changed_low.x() - cell &&
+      next_low.y() <= changed_high.y() + cell && next_high.y() >= changed_low.y() - cell;
+  return meets ? Affected::reward : Affected::none;
+}
+
+bool VictimSearchModel::clear_at(const Eigen::Vector3d& p) const {
+  const double r =
+      problem_.settings.uav_radius + 2.0 * contact_slack(problem_.occupancy.resolution());
+  return !problem_.occupancy.collides(p, r);
+}
+
+VictimSearchModel::State VictimSearchModel::relocate(const State& s, Rng& /*rng*/) const {
+  const SearchSettings& set = problem_.settings;
+  const Eigen::Vector3d p{s.x, s.y, s.z};
+  if (problem_.occupancy.empty() || clear_at(p)) return s;
+  const double res = problem_.occupancy.resolution();
+  const auto moved = [&](const Eigen::Vector3d& to) {
+    State out = s;
+    out.x = to.x();
+    out.y = to.y();
+    out.z = to.z();
+    out.crashed = false;
+    return with_detection(out);
+  };
+
+  // Straight up or down, nearest first, the limits included.
+  double best = std::numeric_limits<double>::infinity();
+  Eigen::Vector3d best_at = p;
+  const double z_span = set.z_max - set.z_min;
+  for (double dz = res; dz < z_span + res; dz += res) {
+    for (const double z : {std::min(s.z + dz, set.z_max), std::max(s.z - dz, set.z_min)}) {
+      const Eigen::Vector3d candidate{s.x, s.y, z};
+      const double d = std::abs(z - s.z);
+      if (d > 0.0 && d < best && clear_at(candidate)) {
+        best = d;
+        best_at = candidate;
+      }
+    }
+    if (best < std::numeric_limits<double>::infinity()) break;
+  }
+  // Sideways at this altitude, ring by ring on the map's grid about the
+  // UAV, while a ring can still be nearer than the best so far.
+  const double extent = (area_max_ - area_min_).maxCoeff() + 2.0 * res;
+  const auto rings = static_cast<int>(std::ceil(extent / res));
+  const auto consider = [&](int i, int j) {
+    const Eigen::Vector3d candidate{s.x + i * res, s.y + j * res, s.z};
+    const double d = (candidate - p).norm();
+    if (d < best && inside_area(candidate.head<2>()) && clear_at(candidate)) {
+      best = d;
+      best_at = candidate;
+    }
+  };
+  for (int k = 1; k <= rings && static_cast<double>(k) * res < best; ++k) {
+    for (int i = -k; i <= k; ++i) {
+      consider(i, -k);
+      consider(i, k);
+    }
+    for (int j = -k + 1; j < k; ++j) {
+      consider(-k, j);
+      consider(k, j);
+    }
+  }
+  if (best < std::numeric_limits<double>::infinity()) return moved(best_at);
+  State crashed = s;
+  crashed.crashed = true;
+  return with_detection(crashed);
 }
 
 double VictimSearchModel::heuristic_value(const State& s) const {

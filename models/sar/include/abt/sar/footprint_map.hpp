@@ -37,6 +37,11 @@ class FootprintMap {
   /// Marks as seen the cells that `overlap` would average over.
   void mark_seen(const Footprint& footprint);
 
+  /// How many area cells `overlap` averages over (and `mark_seen` marks) for
+  /// `footprint`: the cells whose centres it covers, else 1 for the area cell
+  /// under its centre, else 0 (it misses the area). Throws like overlap().
+  [[nodiscard]] std::size_t cells_under(const Footprint& footprint) const;
+
   /// Seen cells of the area over all cells of the area, in [0, 1].
   [[nodiscard]] double coverage() const;
 

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
@@ -41,6 +42,14 @@ struct Scene {
   double resolution = 0.25;  ///< voxel edge (m)
   std::vector<Box> boxes;
   std::vector<Cylinder> cylinders;
+};
+
+/// The voxels `OccupancyMap::with_box` fills: a block of whole voxels, from
+/// the lower corner of the lowest to the upper corner of the highest (m).
+struct VoxelBlock {
+  Eigen::Vector3d min = Eigen::Vector3d::Zero();
+  Eigen::Vector3d max = Eigen::Vector3d::Zero();
+  std::size_t voxels = 0;
 };
 
 /// Voxels are cubes aligned to multiples of the resolution from the origin
@@ -91,6 +100,23 @@ class OccupancyMap {
   /// like collides().
   [[nodiscard]] bool path_blocked(const Eigen::Vector3d& from, const Eigen::Vector3d& to,
                                   double radius) const;
+
+  /// The voxels that `with_box(box)` fills: every voxel the box reaches into
+  /// (shares more than a face with it; a box flat along an axis fills the
+  /// voxels it lies in). Unlike `from_scene`, which rounds a shape to voxel
+  /// centres, this never drops a thin obstacle: a discovered obstacle is
+  /// rather too large than missing. Throws abt::InvalidArgument naming
+  /// `where` for a non-finite corner, min > max on an axis, a box outside the
+  /// tree's range or one of more than kMaxSceneVoxels voxels. Allocates
+  /// nothing on success.
+  [[nodiscard]] VoxelBlock box_voxels(const Box& box, std::string_view where = "box") const;
+
+  /// A new map: this one with the voxels of `box_voxels(box)` occupied, at
+  /// this map's resolution (a default-constructed map gives a tree at
+  /// Scene's default). This map, and every copy sharing its tree, is left as
+  /// it was. Costs a copy of the tree and a rebuild of the collision index.
+  /// Throws like box_voxels().
+  [[nodiscard]] OccupancyMap with_box(const Box& box, std::string_view where = "box") const;
 
   /// The voxel edge (m); a default-constructed map reports Scene's default.
   [[nodiscard]] double resolution() const;

@@ -24,7 +24,10 @@
 /// - eps is measured on the footprint map the model is given (what the real
 ///   camera has seen before planning); the mission layer keeps that map;
 /// - the obstacle flag says whether repeating the action would hit an
-///   obstacle: the obstacle "ahead" in the direction of travel.
+///   obstacle: the obstacle "ahead" in the direction of travel;
+/// - the model changes (abt/change.hpp) as the mission learns: an obstacle
+///   found (`ObstacleFound`), ground the camera has seen (`GroundSeen`); see
+///   docs/SAR.md, "Model changes", for what each flags and why.
 
 #include <array>
 #include <cmath>
@@ -35,10 +38,12 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <variant>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "abt/change.hpp"
 #include "abt/model.hpp"
 #include "abt/random.hpp"
 #include "abt/sar/camera.hpp"
@@ -167,15 +172,39 @@ struct SearchProblem {
   std::int32_t start_steps = 0;                     ///< planner steps already flown
 };
 
+/// A model change: an obstacle the UAV has found. Every voxel the box reaches
+/// into becomes occupied (`OccupancyMap::box_voxels`, at the map's
+/// resolution); the box must come within the UAV's radius of the survey
+/// area's bounding box (horizontally; any height).
+struct ObstacleFound {
+  Box box;
+};
+
+/// A model change: ground the camera has seen. The cells of `footprint` are
+/// marked on the seen map (`FootprintMap::mark_seen`), which changes eps in
+/// the reward and, once the map covers the whole area, ends every episode.
+/// `VictimSearchModel::footprint_at` or `project_footprint` make one; it must
+/// cover at least one cell of the area.
+struct GroundSeen {
+  Footprint footprint;
+};
+
+/// `VictimSearchModel::Change`.
+using SearchChange = std::variant<ObstacleFound, GroundSeen>;
+
 class VictimSearchModel {
  public:
   using State = SearchState;
   using Action = Move;
   using Observation = SearchObservation;
+  using Change = SearchChange;
 
   /// Validates the problem (camera, settings, prior, start inside the area
   /// and the altitude limits) and throws abt::InvalidArgument naming the bad
-  /// value. A null `seen` map becomes an empty one at 0.5 m cells.
+  /// value. A null `seen` map becomes an empty one at 0.5 m cells. The model
+  /// reads the seen map it is given and never writes it (a change marks a
+  /// copy), but whoever holds it writable may: what the model then reads
+  /// moves under it, and area_explored() stays as it was.
   explicit VictimSearchModel(SearchProblem problem);
 
   // ---- the core concept ----
@@ -183,7 +212,50 @@ class VictimSearchModel {
   [[nodiscard]] State sample_initial_state(Rng& rng) const;
   [[nodiscard]] bool is_terminal(const State& s) const;
   [[nodiscard]] std::span<const Move> actions(const State&) const { return kMoves; }
+  /// {next_state, observe, reward}, draw for draw.
   [[nodiscard]] Step<State, Observation> step(const State& s, Move a, Rng& rng) const;
+
+  // ---- the split dynamics (abt/change.hpp): step is their composition ----
+  /// The setpoint of `a` (held by the geofence), Gaussian position noise (three
+  /// draws when position_noise > 0), the crash test along the path flown, the
+  /// detection test at the new position.
+  [[nodiscard]] State next_state(const State& s, Move a, Rng& rng) const;
+  /// The position, the detection (two draws for the victim estimate when
+  /// `next` has one) and the obstacle flag.
+  [[nodiscard]] Observation observe(const State& next, Move a, Rng& rng) const;
+  /// Algorithm 1 on `next`; eps is the seen share of next's footprint.
+  [[nodiscard]] double reward(const State& s, Move a, const State& next) const;
+
+  // ---- model changes (abt/change.hpp; docs/SAR.md, "Model changes") ----
+  /// Adds the obstacle to the occupancy map, or marks the ground as seen (and
+  /// updates area_explored()). Maps shared with copies of the model are never
+  /// written: the model swaps in a changed copy. Throws abt::InvalidArgument
+  /// naming the value (a non-finite corner, min > max, a box outside the map's
+  /// range or away from the area, a footprint that misses the area) and then
+  /// leaves the model as it was.
+  void apply_change(const Change& change);
+  /// What an applied change does to `s`, by conservative box-distance tests
+  /// (no allocation; a few dozen flops):
+  /// - an obstacle: `deleted` if s is not crashed and its UAV is within
+  ///   uav_radius of the new voxels; `observation` if s is not crashed and
+  ///   some action's full displacement from it comes within uav_radius (the
+  ///   obstacle flag of an arrival in s); `transition | reward` if s is not
+  ///   terminal and some action's path from it, widened by 8 sd of the
+  ///   position noise, comes within uav_radius (a crash, paid r_crash);
+  /// - ground seen: for a state not terminal by its own flags and time,
+  ///   `transition | heuristic` if the seen map now covers the area (the state
+  ///   is terminal now), else `reward` if some action's next footprint (one
+  ///   move, 8 sd of noise, a climb step) can cover a cell centre within a
+  ///   cell of the change's footprint (eps may differ).
+  /// A box that box_voxels() refuses throws as apply_change() does.
+  [[nodiscard]] Affected affected(const Change& change, const State& s) const;
+  /// Where a state inside an obstacle goes: the nearest position clear of
+  /// every obstacle (by uav_radius), searched straight up and down within the
+  /// altitude limits and then sideways at its altitude inside the area, on
+  /// the occupancy map's resolution; the victim and time are kept and the
+  /// detection is recomputed. A state already clear is returned as it is; a
+  /// state with nowhere clear to go is returned crashed. Draws nothing.
+  [[nodiscard]] State relocate(const State& s, Rng& rng) const;
 
   // ---- optional capabilities ----
   /// An optimistic value that knows where the victim is: fly straight at the
@@ -234,13 +306,25 @@ class VictimSearchModel {
  private:
   [[nodiscard]] Eigen::Vector2d sample_victim(Rng& rng) const;
   [[nodiscard]] State with_detection(State s) const;
-  [[nodiscard]] Observation observe(const State& next, Move a, Rng& rng) const;
+  /// is_terminal without the seen map's part: a crash, confirmation, t_max.
+  [[nodiscard]] bool ends(const State& s) const;
+  void add_obstacle(const ObstacleFound& change);
+  void add_seen(const GroundSeen& change);
+  [[nodiscard]] Affected obstacle_affects(const ObstacleFound& change, const State& s) const;
+  [[nodiscard]] Affected seen_affects(const GroundSeen& change, const State& s) const;
+  /// Whether the UAV at `p` is clear of every obstacle, with the margin of
+  /// the change tests.
+  [[nodiscard]] bool clear_at(const Eigen::Vector3d& p) const;
 
   SearchProblem problem_;
   ConfidenceModel confidence_;
   FootprintExtent extent_at_top_;
-  Footprint unit_footprint_;   ///< the footprint at 1 m height, about the UAV, in the world frame
+  Footprint unit_footprint_;  ///< the footprint at 1 m height, about the UAV, in the world frame
+  Eigen::Vector2d unit_low_;  ///< its bounding box, relative to the point below the UAV
+  Eigen::Vector2d unit_high_;
   Eigen::Vector2d unit_span_;  ///< its extent along the body axes, per metre of height
+  double yaw_cos_ = 1.0;       ///< cos and sin of the yaw, for displacement()
+  double yaw_sin_ = 0.0;
   Eigen::Vector2d area_min_;
   Eigen::Vector2d area_max_;
   double survey_span_ = 1.0;
@@ -265,3 +349,4 @@ struct std::hash<abt::sar::SearchObservationKey> {
 };
 
 static_assert(abt::check_model<abt::sar::VictimSearchModel>());
+static_assert(abt::check_changeable_model<abt::sar::VictimSearchModel>());
