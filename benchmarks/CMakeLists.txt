@@ -11,10 +11,11 @@ if(NOT TARGET abt::classic)
 endif()
 
 # ---- abt_bench_support: the pieces a test can link ---------------------------
-# Statistics, number and table formatting, the command line, the JSON record,
-# the progress bar. No model in it.
+# Statistics, number and table formatting, the command line, the change-file
+# reader, the JSON record, the progress bar. No model in it.
 
 add_library(abt_bench_support STATIC
+  abt_bench/changes.cpp
   abt_bench/format.cpp
   abt_bench/options.cpp
   abt_bench/progress.cpp

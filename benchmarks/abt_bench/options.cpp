@@ -63,7 +63,8 @@ Clock parse_clock(std::string_view text) {
 /// The text given for the options the user set, by option.
 struct RawArguments {
   std::string problem, size, runs, episodes, time_ms, seed, max_steps, json;
-  std::string exploration, min_particles, max_depth, leaf, clock;
+  std::string exploration, min_particles, max_depth, leaf, clock, changes;
+  bool rebuild_on_changes = false;
   bool per_run = false;
   bool no_progress = false;
   bool list = false;
@@ -132,6 +133,22 @@ BenchConfig validate(const RawArguments& raw, const CLI::App& app,
   if (given("--json")) {
     if (raw.json.empty()) throw UsageError("--json '' is not a file name");
     config.json_path = raw.json;
+  }
+  if (given("--changes")) {
+    if (raw.changes.empty()) throw UsageError("--changes '' is not a file name");
+    if (!problem->supports_changes) {
+      throw UsageError("--changes '" + raw.changes + "' given, but " + problem->name +
+                       " does not support model changes");
+    }
+    config.changes_path = raw.changes;
+  }
+  if (raw.rebuild_on_changes) {
+    if (config.changes_path.empty()) {
+      throw UsageError(
+          "--rebuild-on-changes needs --changes FILE: without changes there is "
+          "nothing to rebuild");
+    }
+    config.change_handling = ChangeHandling::rebuild;
   }
   config.per_run = raw.per_run;
   config.progress = !raw.no_progress;
@@ -208,6 +225,15 @@ std::string_view name_of(EpisodeEnd end) {
   return "?";
 }
 
+std::string_view name_of(ChangeHandling how) {
+  switch (how) {
+    case ChangeHandling::repair: return "repair";
+    case ChangeHandling::replay: return "replay";
+    case ChangeHandling::rebuild: return "rebuild";
+  }
+  return "?";
+}
+
 std::string problem_label(const BenchConfig& config) {
   return config.size ? config.problem + "(" + to_string(*config.size) + ")" : config.problem;
 }
@@ -267,7 +293,8 @@ ParseOutcome parse_command_line(std::span<const std::string> args,
       "  abt-bench --problem tiger|tag|rocksample|sar [--size n,k] [--runs N]\n"
       "            (--episodes E | --time-ms T) [--seed S] [--max-steps M] [--json FILE]\n"
       "            [--exploration C] [--min-particles P] [--max-depth D]\n"
-      "            [--leaf auto|heuristic|rollout] [--clock cpu|wall]\n",
+      "            [--leaf auto|heuristic|rollout] [--clock cpu|wall]\n"
+      "            [--changes FILE [--rebuild-on-changes]]\n",
       "abt-bench"};
   app.add_option("--problem", raw.problem, "Problem to solve: " + join_names(problems))
       ->type_name("NAME");
@@ -301,6 +328,13 @@ ParseOutcome parse_command_line(std::span<const std::string> args,
       ->type_name("D");
   app.add_option("--leaf", raw.leaf, "How new leaves are valued (default: the problem's)")
       ->type_name("auto|heuristic|rollout");
+  app.add_option("--changes", raw.changes,
+                 "Apply the model changes scheduled in FILE (JSON with comments; see "
+                 "benchmarks/README.md) and report what repairing the tree cost, per change step")
+      ->type_name("FILE");
+  app.add_flag("--rebuild-on-changes", raw.rebuild_on_changes,
+               "With --changes: rebuild the tree from scratch at each change step instead of "
+               "repairing it (the baseline)");
   app.add_flag("--per-run", raw.per_run, "Also print one table row per run");
   app.add_flag("--no-progress", raw.no_progress, "No progress bar (it is shown only when stderr is a terminal)");
   app.add_flag("--list", raw.list, "List the problems and their default settings, then exit");

@@ -56,6 +56,7 @@ struct ProblemInfo {
   std::string summary;         ///< one line, for --help and --list
   std::vector<Size> sizes;     ///< accepted --size values, the default first; empty: none
   ProblemDefaults defaults;
+  bool supports_changes = false;  ///< the model is changeable: --changes may be given
 };
 
 /// What the user asked for, validated.
@@ -72,9 +73,13 @@ struct BenchConfig {
   std::optional<std::size_t> min_particles;
   std::optional<std::size_t> max_depth;
   std::optional<LeafValuation> leaf;
-  std::string json_path;  ///< empty: no JSON output
-  bool per_run = false;   ///< print one table row per run
-  bool progress = true;   ///< show a progress bar when stderr is a terminal
+  std::string json_path;     ///< empty: no JSON output
+  bool per_run = false;      ///< print one table row per run
+  bool progress = true;      ///< show a progress bar when stderr is a terminal
+  std::string changes_path;  ///< --changes FILE; empty: no model changes
+  /// How the solver follows the changes: repair, or rebuild with
+  /// --rebuild-on-changes.
+  ChangeHandling change_handling = ChangeHandling::repair;
 };
 
 /// The outcome of parsing: either a configuration to run, or something to
@@ -119,6 +124,7 @@ struct Settings {
 [[nodiscard]] std::string_view name_of(Clock clock);
 [[nodiscard]] std::string_view name_of(LeafValuation leaf);
 [[nodiscard]] std::string_view name_of(EpisodeEnd end);
+[[nodiscard]] std::string_view name_of(ChangeHandling how);  ///< "repair", "replay", "rebuild"
 
 /// "rocksample(7,8)", or just the name for a problem without a size.
 [[nodiscard]] std::string problem_label(const BenchConfig& config);

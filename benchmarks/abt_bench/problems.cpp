@@ -1,8 +1,16 @@
 #include "abt_bench/problems.hpp"
 
 #include <algorithm>
+#include <cstdint>
+#include <initializer_list>
+#include <limits>
 #include <memory>
+#include <numeric>
+#include <optional>
+#include <span>
+#include <string>
 #include <utility>
+#include <vector>
 
 #include "abt/models/classic.hpp"
 #if ABT_BENCH_HAVE_SAR
@@ -34,10 +42,158 @@ Problem row(ProblemInfo info, Make make, Reference reference) {
                      return run_episode(*model, settings.solver, settings.run, seed);
                    };
                    return runner;
-                 }};
+                 },
+                 {}};
 }
 
 constexpr auto no_reference = [](const auto&) { return std::string(); };
+
+// ---- model changes: from the change file's entries to the model's changes -----
+
+[[noreturn]] void unknown_kind(const ChangeEntry& entry, std::string_view problem,
+                               std::initializer_list<std::string_view> kinds) {
+  std::string known;
+  for (const std::string_view k : kinds) known += (known.empty() ? "" : ", ") + std::string(k);
+  throw UsageError(entry.where + ": unknown kind of change \"" + entry.kind + "\" for " +
+                   std::string(problem) + " (its kinds: " + known + ")");
+}
+
+/// The schedule of `entries` for `model`: each converted by `convert(model so
+/// far, entry)` and applied, in step order (the file's order within a step),
+/// to a copy of the model, so that a change the model rejects is reported
+/// with its entry before any run starts. run_episode applies them in the same
+/// order, so it cannot fail where this did not.
+template <class Model, class Convert>
+std::vector<ScheduledChange<typename Model::Change>> build_schedule(
+    const Model& model, std::span<const ChangeEntry> entries, Convert convert) {
+  std::vector<std::size_t> order(entries.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::ranges::stable_sort(order, {}, [&](std::size_t i) { return entries[i].step; });
+  Model check = model;
+  std::vector<ScheduledChange<typename Model::Change>> schedule;
+  for (const std::size_t i : order) {
+    const ChangeEntry& entry = entries[i];
+    typename Model::Change change = convert(std::as_const(check), entry);
+    try {
+      check.apply_change(change);
+    } catch (const InvalidArgument& e) {
+      throw UsageError(entry.where + ": " + e.what());
+    }
+    if (schedule.empty() || schedule.back().step != entry.step) {
+      schedule.push_back({entry.step, {}});
+    }
+    schedule.back().changes.push_back(std::move(change));
+  }
+  return schedule;
+}
+
+/// A row for a changeable model: `row`, and `convert(model, entry)` turns a
+/// change file's entry into a `Model::Change` (UsageError naming the entry).
+template <class Model, class Make, class Reference, class Convert>
+Problem changeable_row(ProblemInfo info, Make make, Reference reference, Convert convert) {
+  static_assert(check_changeable_model<Model>());
+  info.supports_changes = true;
+  Problem problem = row<Model>(std::move(info), make, reference);
+  problem.prepare_with_changes = [make, convert](const std::optional<Size>& size,
+                                                 const Settings& settings,
+                                                 const ChangeRequest& request) {
+    using Change = typename Model::Change;
+    auto model = std::make_shared<const Model>(make(size));
+    auto schedule = std::make_shared<const std::vector<ScheduledChange<Change>>>(
+        build_schedule(*model, request.entries, convert));
+    EpisodeRunner runner;  // no reference: it would be the unchanged model's
+    runner.run = [model, settings, schedule, how = request.how](std::uint64_t seed) {
+      return run_episode(*model, settings.solver, settings.run, seed,
+                         std::span<const ScheduledChange<Change>>(*schedule), how);
+    };
+    return runner;
+  };
+  return problem;
+}
+
+/// Tag: "add_obstacles" / "remove_obstacles", {"from": [row, col], "to": [row,
+/// col]}, the inclusive rectangle of models::TagChange.
+models::TagChange tag_change(const models::Tag&, const ChangeEntry& entry) {
+  using Kind = models::TagChange::Kind;
+  Kind kind = Kind::add_obstacles;
+  if (entry.kind == "add_obstacles") {
+    kind = Kind::add_obstacles;
+  } else if (entry.kind == "remove_obstacles") {
+    kind = Kind::remove_obstacles;
+  } else {
+    unknown_kind(entry, "tag", {"add_obstacles", "remove_obstacles"});
+  }
+  entry.expect_fields({"from", "to"});
+  auto cell = [&](std::string_view name) {
+    const auto [row, col] = entry.cell(name);
+    // TagCell holds int8: anything beyond is outside the map, as the model
+    // would say for a cell it can hold.
+    constexpr int lo = std::numeric_limits<std::int8_t>::min();
+    constexpr int hi = std::numeric_limits<std::int8_t>::max();
+    if (row < lo || row > hi || col < lo || col > hi) {
+      entry.fail(name, "cell (" + std::to_string(row) + ", " + std::to_string(col) +
+                           ") is outside the " + std::to_string(models::Tag::kRows) + " x " +
+                           std::to_string(models::Tag::kCols) + " map");
+    }
+    return models::TagCell{static_cast<std::int8_t>(row), static_cast<std::int8_t>(col)};
+  };
+  return models::TagChange{kind, cell("from"), cell("to")};
+}
+
+/// RockSample: "rock_value" {"rock", "value"}, "move_rock" {"rock", "to"},
+/// "forbid_cells" / "allow_cells" {"from", "to"} (models::RockSampleChange).
+models::RockSampleChange rocksample_change(const models::RockSample&, const ChangeEntry& entry) {
+  using models::RockSampleChange;
+  auto cell = [&](std::string_view name) {
+    const auto [row, col] = entry.cell(name);
+    return models::RockSampleCell{row, col};
+  };
+  if (entry.kind == "rock_value") {
+    entry.expect_fields({"rock", "value"});
+    return RockSampleChange::rock_value(entry.integer("rock"), entry.number("value"));
+  }
+  if (entry.kind == "move_rock") {
+    entry.expect_fields({"rock", "to"});
+    return RockSampleChange::move_rock(entry.integer("rock"), cell("to"));
+  }
+  if (entry.kind == "forbid_cells" || entry.kind == "allow_cells") {
+    entry.expect_fields({"from", "to"});
+    return entry.kind == "forbid_cells" ? RockSampleChange::forbid_cells(cell("from"), cell("to"))
+                                        : RockSampleChange::allow_cells(cell("from"), cell("to"));
+  }
+  unknown_kind(entry, "rocksample", {"rock_value", "move_rock", "forbid_cells", "allow_cells"});
+}
+
+#if ABT_BENCH_HAVE_SAR
+/// SAR: "obstacle_found" {"min": [x, y, z], "max": [x, y, z]}, a box in the
+/// local frame (m) added to the occupancy map (sar::ObstacleFound);
+/// "ground_seen" {"uav": [x, y, z]}, the camera's footprint from that UAV
+/// position marked on the seen map (sar::GroundSeen of the model's
+/// footprint_at).
+sar::SearchChange sar_change(const sar::VictimSearchModel& model, const ChangeEntry& entry) {
+  auto point = [&](std::string_view name) {
+    const auto [x, y, z] = entry.vector3(name);
+    return Eigen::Vector3d(x, y, z);
+  };
+  if (entry.kind == "obstacle_found") {
+    entry.expect_fields({"min", "max"});
+    sar::Box box;
+    box.min = point("min");
+    box.max = point("max");
+    return sar::ObstacleFound{box};
+  }
+  if (entry.kind == "ground_seen") {
+    entry.expect_fields({"uav"});
+    const Eigen::Vector3d uav = point("uav");
+    if (!(uav.z() > 0.0)) {
+      entry.fail("uav", "the height z must be > 0 (the camera's footprint from there), got " +
+                            format_number(uav.z()));
+    }
+    return sar::GroundSeen{model.footprint_at(uav)};
+  }
+  unknown_kind(entry, "sar", {"obstacle_found", "ground_seen"});
+}
+#endif
 
 std::vector<Problem> make_table() {
   std::vector<Problem> table;
@@ -69,7 +225,8 @@ std::vector<Problem> make_table() {
   // Tag, TAPIR's settings: UCB constant 10, depth 90 counted from the initial
   // belief (at step t the solver plans 90 - t ahead), at least 5000 particles,
   // TAPIR's chase heuristic at the leaves, 90 steps.
-  table.push_back(row<models::Tag>(
+  // Changes: tag_change (walls that appear or go; benchmarks/changes/).
+  table.push_back(changeable_row<models::Tag>(
       ProblemInfo{"tag", "Tag, TAPIR's 5 x 10 map (29 free cells)", {},
                   ProblemDefaults{.exploration = 10.0,
                                   .max_depth = 90,
@@ -77,13 +234,14 @@ std::vector<Problem> make_table() {
                                   .min_particles = 5000,
                                   .leaf = LeafValuation::automatic,
                                   .max_steps = static_cast<std::size_t>(models::Tag::kMaxSteps)}},
-      [](const std::optional<Size>&) { return models::Tag(); }, no_reference));
+      [](const std::optional<Size>&) { return models::Tag(); }, no_reference, tag_change));
 
   // RockSample(n, k), TAPIR's settings: UCB constant 5, depth 90 from the
   // current belief, at least 1000 particles, the fully observed value at the
   // leaves, 150 steps. (TAPIR also prunes every step on (11,11); our solver
   // always frees the unreachable tree after each update.)
-  table.push_back(row<models::RockSample>(
+  // Changes: rocksample_change (rock values and positions, forbidden cells).
+  table.push_back(changeable_row<models::RockSample>(
       ProblemInfo{"rocksample", "RockSample(n,k), TAPIR's layouts",
                   {{7, 8}, {11, 11}, {15, 15}},
                   ProblemDefaults{.exploration = 5.0,
@@ -97,7 +255,7 @@ std::vector<Problem> make_table() {
         const Size s = size.value_or(Size{7, 8});
         return models::RockSample(static_cast<int>(s.n), static_cast<int>(s.k));
       },
-      no_reference));
+      no_reference, rocksample_change));
 
 #if ABT_BENCH_HAVE_SAR
   // The UAV victim search of Sandino et al. 2022 on the paper's field trial
@@ -110,7 +268,8 @@ std::vector<Problem> make_table() {
   // belief (0.95^90 = 1%); leaves take the model's heuristic. The footprint
   // map is the model's own (nothing seen before the run): the mission
   // simulator, not this benchmark, marks what the camera has seen.
-  table.push_back(row<sar::VictimSearchModel>(
+  // Changes: sar_change (an obstacle found, ground seen).
+  table.push_back(changeable_row<sar::VictimSearchModel>(
       ProblemInfo{"sar", "UAV victim search, the paper's SERF field trial", {},
                   ProblemDefaults{.exploration = 150.0,
                                   .max_depth = 90,
@@ -121,7 +280,7 @@ std::vector<Problem> make_table() {
       [](const std::optional<Size>&) {
         return sar::VictimSearchModel(sar::make_problem(sar::default_scenario()));
       },
-      no_reference));
+      no_reference, sar_change));
 #endif
 
   return table;
@@ -151,10 +310,25 @@ int run_benchmark(const BenchConfig& config, std::ostream& out, std::ostream& er
   if (problem == nullptr) throw UsageError("--problem '" + config.problem + "' is not a known problem");
   const Settings settings = resolve_settings(config, problem->info.defaults);
 
+  // A change file is read and checked against the model before anything is
+  // written or run.
+  std::optional<ChangeFile> changes;
+  EpisodeRunner runner;
+  if (!config.changes_path.empty()) {
+    if (!problem->prepare_with_changes) {
+      throw UsageError("--changes given, but " + problem->info.name +
+                       " does not support model changes");
+    }
+    changes = read_change_file(config.changes_path);
+    check_change_file_matches(*changes, config);
+    runner = problem->prepare_with_changes(config.size, settings,
+                                           ChangeRequest{changes->entries, config.change_handling});
+  } else {
+    runner = problem->prepare(config.size, settings);
+  }
+
   std::ofstream json;
   if (!config.json_path.empty()) json = open_for_append(config.json_path);
-
-  const EpisodeRunner runner = problem->prepare(config.size, settings);
 
   std::vector<RunFigures> runs;
   runs.reserve(config.runs);
@@ -171,7 +345,7 @@ int run_benchmark(const BenchConfig& config, std::ostream& out, std::ostream& er
   }
 
   out << "abt-bench " << abt_version() << " (" << build_type() << " build)\n\n";
-  if (config.per_run) out << render_runs(runs, config.clock) << '\n';
+  if (config.per_run) out << render_runs(runs, config.clock, changes.has_value()) << '\n';
   ReportHeader header;
   header.problem = problem_label(config);
   header.settings = describe_settings(settings);
@@ -179,7 +353,13 @@ int run_benchmark(const BenchConfig& config, std::ostream& out, std::ostream& er
   header.seed = config.seed;
   header.clock = config.clock;
   header.reference = runner.reference;
+  std::vector<ChangeStep> steps;
+  if (changes) {
+    steps = change_steps(changes->entries);
+    header.changes = describe_changes(config.changes_path, steps, config.change_handling);
+  }
   out << render_summary(header, summarize_runs(runs, config.clock));
+  if (changes) out << '\n' << render_changes(summarize_changes(runs, steps), config.clock);
   if (json.is_open()) {
     out << "\n" << runs.size() << (runs.size() == 1 ? " JSON line" : " JSON lines")
         << " appended to " << config.json_path << '\n';

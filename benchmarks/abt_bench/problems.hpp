@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "abt/simulate.hpp"
+#include "abt_bench/changes.hpp"
 #include "abt_bench/options.hpp"
 
 namespace abt::bench {
@@ -25,13 +26,29 @@ struct EpisodeRunner {
   std::string reference;
 };
 
+/// What --changes asks of a problem: the change file's entries (in the file's
+/// order) and how the solver follows them.
+struct ChangeRequest {
+  std::span<const ChangeEntry> entries;
+  ChangeHandling how = ChangeHandling::repair;
+};
+
 struct Problem {
   ProblemInfo info;
   /// Builds the model for `size` (set exactly when info.sizes is not empty).
   std::function<EpisodeRunner(const std::optional<Size>& size, const Settings& settings)> prepare;
+  /// For a changeable model (info.supports_changes), empty otherwise: builds
+  /// the model, turns the entries into the model's changes and checks them by
+  /// applying the whole schedule, in step order, to a copy of the model; then
+  /// every run follows the schedule (abt::run_episode with a schedule). Throws
+  /// UsageError naming the entry (its `where`) for an unknown kind, a bad
+  /// field, or a change the model rejects, before any run.
+  std::function<EpisodeRunner(const std::optional<Size>& size, const Settings& settings,
+                              const ChangeRequest& request)>
+      prepare_with_changes;
 };
 
-/// The table (tiger, tag, rocksample).
+/// The table (tiger, tag, rocksample, and sar when built).
 [[nodiscard]] std::span<const Problem> problems();
 
 /// The rows' ProblemInfo, for the command-line parser.
@@ -42,8 +59,10 @@ struct Problem {
 
 /// Runs the benchmark `config` describes: the runs one after another, a
 /// progress bar on `err` when config.progress (the caller clears it when stderr
-/// is not a terminal), a JSON line per run when asked, then the report on `out`. Returns the exit status. Throws UsageError for an
-/// unwritable JSON file and the library's exceptions for invalid settings.
+/// is not a terminal), a JSON line per run when asked, then the report on `out`
+/// (with --changes, also the cost of the changes per step). Returns the exit
+/// status. Throws UsageError for an unwritable JSON file or a bad change file,
+/// and the library's exceptions for invalid settings.
 int run_benchmark(const BenchConfig& config, std::ostream& out, std::ostream& err);
 
 }  // namespace abt::bench

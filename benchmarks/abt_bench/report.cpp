@@ -49,6 +49,46 @@ std::string describe_ends(const std::array<std::size_t, 4>& ends) {
   return out.empty() ? "none" : out;
 }
 
+/// The median of `values` (NaN when empty); sorts them.
+double median_of(std::vector<double>& values) {
+  if (values.empty()) return kNaN;
+  std::ranges::sort(values);
+  const std::size_t mid = values.size() / 2;
+  return values.size() % 2 == 1 ? values[mid] : 0.5 * (values[mid - 1] + values[mid]);
+}
+
+/// A mean of counts: whole values with thousands separators, others as rates.
+std::string format_mean_count(double value) {
+  if (std::isfinite(value) && value >= 0.0 && value == std::floor(value) && value < 1e18) {
+    return format_count(static_cast<std::uint64_t>(value));
+  }
+  return format_rate(value);
+}
+
+std::string plural(std::size_t n, const char* one, const char* many) {
+  return format_count(n) + " " + (n == 1 ? one : many);
+}
+
+nlohmann::json change_record_json(const ChangeRecord& c) {
+  const ChangeResult& r = c.result;
+  return nlohmann::json{
+      {"step", c.step},
+      {"wall_seconds", c.wall_seconds},
+      {"cpu_seconds", c.cpu_seconds},
+      {"states_affected", r.states_affected},
+      {"entries_affected", r.entries_affected},
+      {"episodes_repaired", r.episodes_repaired},
+      {"episodes_rerouted", r.episodes_rerouted},
+      {"episodes_kept", r.episodes_kept},
+      {"episodes_removed", r.episodes_removed},
+      {"particles_resampled", r.particles_resampled},
+      {"episodes_rerun", r.episodes_rerun},
+      {"model_steps", r.model_steps},
+      {"root_particles", r.root_particles},
+      {"true_state_moved", c.true_state_moved},
+  };
+}
+
 }  // namespace
 
 RunFigures figures_of(const EpisodeResult& result, std::size_t run, std::uint64_t seed) {
@@ -73,6 +113,7 @@ RunFigures figures_of(const EpisodeResult& result, std::size_t run, std::uint64_
     if (r.update == UpdateStatus::replenished) ++f.replenished;
     if (r.update == UpdateStatus::short_of_particles) ++f.short_of_particles;
   }
+  f.changes = result.changes;
   return f;
 }
 
@@ -139,6 +180,110 @@ std::string describe_budget(const BenchConfig& config, const Settings& settings)
   return budget + ", at most " + std::to_string(settings.run.max_steps) + " steps";
 }
 
+std::string describe_changes(const std::string& path, std::span<const ChangeStep> steps,
+                             ChangeHandling how) {
+  std::string listed;
+  for (const ChangeStep& s : steps) listed += (listed.empty() ? "" : ", ") + std::to_string(s.step);
+  std::string handling;
+  switch (how) {
+    case ChangeHandling::repair:
+      handling = "repaired (ABT's history repair)";
+      break;
+    case ChangeHandling::replay:
+      handling = "replayed (every episode checked)";
+      break;
+    case ChangeHandling::rebuild:
+      handling = "rebuilt from scratch (--rebuild-on-changes)";
+      break;
+  }
+  return path + ", " + plural(steps.size(), "change step", "change steps") + " (" +
+         (steps.size() == 1 ? "step " : "steps ") + listed + "), " + handling;
+}
+
+std::vector<ChangeStepSummary> summarize_changes(std::span<const RunFigures> runs,
+                                                 std::span<const ChangeStep> steps) {
+  std::vector<ChangeStepSummary> out;
+  for (const ChangeStep& step : steps) {
+    ChangeStepSummary s;
+    s.step = step.step;
+    s.changes = step.changes;
+    s.runs = runs.size();
+    std::vector<double> cpu_ms, wall_ms;
+    double kept = 0.0, before = 0.0;
+    auto add = [](double& total, std::size_t value) { total += static_cast<double>(value); };
+    for (const RunFigures& f : runs) {
+      for (const ChangeRecord& c : f.changes) {
+        if (c.step != step.step) continue;
+        ++s.runs_reached;
+        cpu_ms.push_back(1e3 * c.cpu_seconds);
+        wall_ms.push_back(1e3 * c.wall_seconds);
+        const ChangeResult& r = c.result;
+        add(s.states_affected, r.states_affected);
+        add(s.entries_affected, r.entries_affected);
+        add(s.episodes_repaired, r.episodes_repaired);
+        add(s.episodes_rerouted, r.episodes_rerouted);
+        add(s.episodes_kept, r.episodes_kept);
+        add(s.episodes_removed, r.episodes_removed);
+        add(s.episodes_rerun, r.episodes_rerun);
+        add(s.particles_resampled, r.particles_resampled);
+        add(s.model_steps, r.model_steps);
+        add(s.root_particles, r.root_particles);
+        // A repair counts its removed episodes among the repaired ones; a
+        // rebuild removes every episode and repairs none.
+        add(kept, r.episodes_kept);
+        add(before, r.episodes_kept + std::max(r.episodes_repaired, r.episodes_removed));
+        if (c.true_state_moved) ++s.true_state_moved;
+      }
+    }
+    const auto n = static_cast<double>(s.runs_reached);
+    for (double* total :
+         {&s.states_affected, &s.entries_affected, &s.episodes_repaired, &s.episodes_rerouted,
+          &s.episodes_kept, &s.episodes_removed, &s.episodes_rerun, &s.particles_resampled,
+          &s.model_steps, &s.root_particles}) {
+      *total = ratio(*total, n);
+    }
+    s.mean_cpu_ms = mean(cpu_ms);
+    s.mean_wall_ms = mean(wall_ms);
+    s.median_cpu_ms = median_of(cpu_ms);
+    s.median_wall_ms = median_of(wall_ms);
+    s.kept_share = ratio(kept, before);
+    out.push_back(s);
+  }
+  return out;
+}
+
+std::string render_changes(std::span<const ChangeStepSummary> steps, Clock clock) {
+  const bool cpu = clock == Clock::cpu;
+  auto times = [cpu](double cpu_ms, double wall_ms) {
+    const std::string c = format_rate(cpu_ms) + " ms CPU";
+    const std::string w = format_rate(wall_ms) + " ms wall";
+    return cpu ? c + " (counted), " + w : w + " (counted), " + c;
+  };
+  Table t({{""}, {""}});
+  for (const ChangeStepSummary& s : steps) {
+    t.add_row({"step " + std::to_string(s.step),
+               plural(s.changes, "change", "changes") + ", reached by " +
+                   format_count(s.runs_reached) + " of " + plural(s.runs, "run", "runs")});
+    if (s.runs_reached == 0) continue;
+    t.add_row({"  apply_changes", "median " + times(s.median_cpu_ms, s.median_wall_ms)});
+    t.add_row({"", "mean " + times(s.mean_cpu_ms, s.mean_wall_ms)});
+    t.add_row({"  affected", format_mean_count(s.states_affected) + " states, " +
+                                 format_mean_count(s.entries_affected) + " history entries"});
+    t.add_row({"  episodes", format_mean_count(s.episodes_repaired) + " repaired (" +
+                                 format_mean_count(s.episodes_rerouted) + " rerouted), " +
+                                 format_mean_count(s.episodes_kept) + " kept (" +
+                                 format_fixed(100.0 * s.kept_share, 1) + "%), " +
+                                 format_mean_count(s.episodes_removed) + " removed, " +
+                                 format_mean_count(s.episodes_rerun) + " rerun"});
+    t.add_row({"  particles", format_mean_count(s.particles_resampled) + " resampled, " +
+                                  format_mean_count(s.root_particles) + " at the root after"});
+    t.add_row({"  model steps", format_mean_count(s.model_steps) + " in apply_changes"});
+    t.add_row({"  true state moved", "in " + format_count(s.true_state_moved) + " of " +
+                                         plural(s.runs_reached, "run", "runs")});
+  }
+  return "model changes per step (means over the runs that reached the step):\n" + t.render();
+}
+
 std::string render_summary(const ReportHeader& header, const BenchSummary& s) {
   const bool cpu = header.clock == Clock::cpu;
   auto times = [cpu](double cpu_ms, double wall_ms) {
@@ -152,6 +297,7 @@ std::string render_summary(const ReportHeader& header, const BenchSummary& s) {
   t.add_row({"problem", header.problem});
   t.add_row({"settings", header.settings});
   t.add_row({"budget", header.budget});
+  if (!header.changes.empty()) t.add_row({"model changes", header.changes});
   t.add_row({"runs", format_count(s.runs) + " (seed " + std::to_string(header.seed) +
                          ", run i uses derive_seed(seed, i))"});
   t.add_row({"discounted return", format_mean_se(s.discounted_return.mean,
@@ -181,28 +327,40 @@ std::string render_summary(const ReportHeader& header, const BenchSummary& s) {
   return t.render();
 }
 
-std::string render_runs(std::span<const RunFigures> runs, Clock clock) {
+std::string render_runs(std::span<const RunFigures> runs, Clock clock, bool with_changes) {
   const std::string ms = clock == Clock::cpu ? "cpu ms/step" : "wall ms/step";
-  Table t({{"run", Align::right},
-           {"seed", Align::right},
-           {"disc. return", Align::right},
-           {"return", Align::right},
-           {"steps", Align::right},
-           {"end"},
-           {ms, Align::right},
-           {"episodes/s", Align::right},
-           {"model steps/s", Align::right},
-           {"peak nodes", Align::right},
-           {"peak entries", Align::right}});
+  std::vector<Table::Column> columns = {
+      {"run", Align::right},        {"seed", Align::right},        {"disc. return", Align::right},
+      {"return", Align::right},     {"steps", Align::right},       {"end"},
+      {ms, Align::right},           {"episodes/s", Align::right},  {"model steps/s", Align::right},
+      {"peak nodes", Align::right}, {"peak entries", Align::right}};
+  if (with_changes) {
+    columns.push_back({clock == Clock::cpu ? "changes (step: cpu ms)" : "changes (step: wall ms)"});
+  }
+  Table t(std::move(columns));
   for (const RunFigures& f : runs) {
     const double seconds = seconds_on(f, clock);
-    t.add_row({std::to_string(f.run), std::to_string(f.seed), format_fixed(f.discounted_return, 2),
-               format_fixed(f.undiscounted_return, 2), std::to_string(f.steps),
-               std::string(name_of(f.end)),
-               format_rate(1e3 * ratio(seconds, static_cast<double>(f.steps))),
-               format_rate(ratio(static_cast<double>(f.episodes), seconds)),
-               format_rate(ratio(static_cast<double>(f.model_steps), seconds)),
-               format_count(f.peak_belief_nodes), format_count(f.peak_history_entries)});
+    std::vector<std::string> row = {std::to_string(f.run),
+                                    std::to_string(f.seed),
+                                    format_fixed(f.discounted_return, 2),
+                                    format_fixed(f.undiscounted_return, 2),
+                                    std::to_string(f.steps),
+                                    std::string(name_of(f.end)),
+                                    format_rate(1e3 * ratio(seconds, static_cast<double>(f.steps))),
+                                    format_rate(ratio(static_cast<double>(f.episodes), seconds)),
+                                    format_rate(ratio(static_cast<double>(f.model_steps), seconds)),
+                                    format_count(f.peak_belief_nodes),
+                                    format_count(f.peak_history_entries)};
+    if (with_changes) {
+      std::string times;
+      for (const ChangeRecord& c : f.changes) {
+        const double change_seconds = clock == Clock::cpu ? c.cpu_seconds : c.wall_seconds;
+        times += (times.empty() ? "" : ", ") + std::to_string(c.step) + ": " +
+                 format_rate(1e3 * change_seconds);
+      }
+      row.push_back(times.empty() ? "none reached" : times);
+    }
+    t.add_row(std::move(row));
   }
   return t.render();
 }
@@ -228,6 +386,10 @@ nlohmann::json run_record(const BenchConfig& config, const Settings& settings,
       {"discount_cutoff", o.discount_cutoff},
       {"replenish_attempts_per_particle", o.replenish_attempts_per_particle},
   };
+  if (!config.changes_path.empty()) {
+    options["changes_file"] = config.changes_path;
+    options["change_handling"] = name_of(config.change_handling);
+  }
   const double seconds = seconds_on(f, config.clock);
   const auto steps = static_cast<double>(f.steps);
   json result = {
@@ -253,6 +415,11 @@ nlohmann::json run_record(const BenchConfig& config, const Settings& settings,
       {"short_of_particles", f.short_of_particles},
       {"max_rss_bytes", f.max_rss_bytes},
   };
+  if (!config.changes_path.empty()) {
+    json changes = json::array();
+    for (const ChangeRecord& c : f.changes) changes.push_back(change_record_json(c));
+    result["changes"] = std::move(changes);
+  }
   return json{
       {"abt_version", abt_version()},
       {"build_type", build_type()},

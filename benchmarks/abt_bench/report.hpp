@@ -12,10 +12,12 @@
 #include <fstream>
 #include <span>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "abt/simulate.hpp"
+#include "abt_bench/changes.hpp"
 #include "abt_bench/options.hpp"
 #include "abt_bench/stats.hpp"
 
@@ -42,6 +44,7 @@ struct RunFigures {
   std::size_t replenished = 0;           ///< updates that added particles
   std::size_t short_of_particles = 0;    ///< updates that ended below min_particles
   std::uint64_t max_rss_bytes = 0;       ///< peak resident memory of the process so far
+  std::vector<ChangeRecord> changes;     ///< one per change step the run reached (--changes)
 };
 
 /// The figures of `result`; `max_rss_bytes` is left for the caller to fill in.
@@ -84,6 +87,7 @@ struct ReportHeader {
   std::uint64_t seed = 0;
   Clock clock = Clock::cpu;
   std::string reference;  ///< a known value to compare the return with, or empty
+  std::string changes;    ///< with --changes: describe_changes(...); empty otherwise
 };
 
 /// Describes the solver and run settings in one line.
@@ -91,14 +95,56 @@ struct ReportHeader {
 /// Describes the budget per step and the step limit.
 [[nodiscard]] std::string describe_budget(const BenchConfig& config, const Settings& settings);
 
+/// The model changes in one line: "tag-mid-wall.json, 2 change steps (5, 10),
+/// repaired (ABT's history repair)" or "..., rebuilt from scratch".
+[[nodiscard]] std::string describe_changes(const std::string& path,
+                                           std::span<const ChangeStep> steps, ChangeHandling how);
+
+/// What the changes of one scheduled step cost, over the runs that reached it.
+/// Means are over those runs; NaN when none did.
+struct ChangeStepSummary {
+  std::size_t step = 0;
+  std::size_t changes = 0;       ///< entries of the change file at this step
+  std::size_t runs = 0;          ///< runs of the benchmark
+  std::size_t runs_reached = 0;  ///< runs that applied them (the others ended before)
+  double median_cpu_ms = 0.0;    ///< apply_changes, process CPU time
+  double mean_cpu_ms = 0.0;
+  double median_wall_ms = 0.0;  ///< apply_changes, wall clock
+  double mean_wall_ms = 0.0;
+  double states_affected = 0.0;  ///< the means of ChangeResult's counts
+  double entries_affected = 0.0;
+  double episodes_repaired = 0.0;
+  double episodes_rerouted = 0.0;
+  double episodes_kept = 0.0;
+  double episodes_removed = 0.0;
+  double episodes_rerun = 0.0;
+  double particles_resampled = 0.0;
+  double model_steps = 0.0;
+  double root_particles = 0.0;
+  /// Episodes kept over the episodes stored before the change (kept plus
+  /// repaired, or the removed ones of a rebuild), all runs pooled.
+  double kept_share = 0.0;
+  std::size_t true_state_moved = 0;  ///< runs whose world state the changes deleted
+};
+
+/// One summary per scheduled step, in step order.
+[[nodiscard]] std::vector<ChangeStepSummary> summarize_changes(std::span<const RunFigures> runs,
+                                                               std::span<const ChangeStep> steps);
+
+/// The per-step report: a title line, then a few aligned lines per step.
+[[nodiscard]] std::string render_changes(std::span<const ChangeStepSummary> steps, Clock clock);
+
 /// The summary: one aligned "figure  value" line per figure.
 [[nodiscard]] std::string render_summary(const ReportHeader& header, const BenchSummary& summary);
 
-/// One row per run.
-[[nodiscard]] std::string render_runs(std::span<const RunFigures> runs, Clock clock);
+/// One row per run; with `with_changes`, a last column with the time of each
+/// change step's apply_changes on `clock` ("5: 12.3 ms, 10: 4.56 ms").
+[[nodiscard]] std::string render_runs(std::span<const RunFigures> runs, Clock clock,
+                                      bool with_changes = false);
 
 /// The JSON record of one run: version, build, seed, every option and setting,
-/// and the run's figures.
+/// and the run's figures. With --changes, the options also name the change
+/// file and the handling, and the result lists the run's change records.
 [[nodiscard]] nlohmann::json run_record(const BenchConfig& config, const Settings& settings,
                                         const RunFigures& figures);
 

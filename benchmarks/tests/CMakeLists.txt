@@ -3,16 +3,23 @@
 
 # abt_add_gtest comes from cmake/abtTesting.cmake (the top level includes it).
 abt_add_gtest(NAME abt_bench_tests
-  SOURCES test_format.cpp test_options.cpp test_problems.cpp test_report.cpp test_stats.cpp
+  SOURCES test_changes.cpp test_format.cpp test_options.cpp test_problems.cpp test_report.cpp
+    test_stats.cpp
   LIBS abt_bench_problems)
+# test_changes.cpp writes its scratch files here and reads the shipped change
+# files from the source tree.
+target_compile_definitions(abt_bench_tests PRIVATE
+  "ABT_BENCH_TEST_DIR=\"${CMAKE_CURRENT_BINARY_DIR}\""
+  "ABT_BENCH_CHANGES_DIR=\"${PROJECT_SOURCE_DIR}/benchmarks/changes\"")
 
-# abt_bench_cli_test(<name> [FAIL] ARGS <arg>... [STDOUT <text>] [STDERR <text>])
+# abt_bench_cli_test(<name> [FAIL] ARGS <arg>... [STDOUT <text>...] [STDERR <text>])
 # Runs abt-bench with the arguments and checks its exit status (zero, or
 # non-zero with FAIL, then also a one-line message on stderr) and that stdout
-# and stderr contain the given texts.
+# contains each of the given texts and stderr the given text.
 function(abt_bench_cli_test name)
-  cmake_parse_arguments(PARSE_ARGV 1 arg "FAIL" "STDOUT;STDERR" "ARGS")
+  cmake_parse_arguments(PARSE_ARGV 1 arg "FAIL" "STDERR" "ARGS;STDOUT")
   string(JOIN "|" joined ${arg_ARGS})
+  string(JOIN "|" expect_stdout ${arg_STDOUT})
   set(expect_exit zero)
   if(arg_FAIL)
     set(expect_exit nonzero)
@@ -22,7 +29,7 @@ function(abt_bench_cli_test name)
       "-DBENCH=$<TARGET_FILE:abt-bench>"
       "-DARGS=${joined}"
       "-DEXPECT_EXIT=${expect_exit}"
-      "-DEXPECT_STDOUT=${arg_STDOUT}"
+      "-DEXPECT_STDOUT=${expect_stdout}"
       "-DEXPECT_STDERR=${arg_STDERR}"
       -P "${CMAKE_CURRENT_SOURCE_DIR}/run_cli.cmake"
     WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
@@ -59,6 +66,76 @@ abt_bench_cli_test(unwritable_json FAIL
   STDERR "--json '/nonexistent-abt-dir/out.json' cannot be opened")
 abt_bench_cli_test(bad_leaf FAIL ARGS --problem tiger --episodes 10 --leaf best
   STDERR "--leaf 'best' is not one of")
+
+# ---- --changes: the shipped change files (benchmarks/changes/) -------------------
+
+set(changes_dir "${PROJECT_SOURCE_DIR}/benchmarks/changes")
+abt_bench_cli_test(changes_tag
+  ARGS --problem tag --changes ${changes_dir}/tag-mid-wall.json --runs 2 --episodes 300 --per-run
+  STDOUT "model changes" "tag-mid-wall.json, 2 change steps (steps 5, 10), repaired"
+    "model changes per step" "step 5 " "step 10 " "apply_changes     median "
+    "changes (step: cpu ms)")
+abt_bench_cli_test(changes_tag_rebuild
+  ARGS --problem tag --changes ${changes_dir}/tag-mid-wall.json --runs 2 --episodes 300
+    --rebuild-on-changes --clock wall
+  STDOUT "2 change steps (steps 5, 10), rebuilt from scratch" "step 5 " "step 10 "
+    " rerun" "ms wall (counted)")
+abt_bench_cli_test(changes_rocksample
+  ARGS --problem rocksample --changes ${changes_dir}/rocksample-changes.json --runs 2
+    --episodes 300
+  STDOUT "rocksample-changes.json, 7 change steps (steps 2, 3, 5, 7, 9, 12, 18)"
+    "step 2 " "step 7 " "step 18 " "history entries")
+if(TARGET abt::sar)
+  abt_bench_cli_test(changes_sar
+    ARGS --problem sar --changes ${changes_dir}/sar-obstacle.json --runs 1 --episodes 100
+    STDOUT "sar-obstacle.json, 2 change steps (steps 3, 6), repaired" "step 3 " "step 6 ")
+endif()
+
+# Mistakes in a change file or with the options, each named in one line.
+set(bad_changes "${CMAKE_CURRENT_BINARY_DIR}/bad-changes")
+file(MAKE_DIRECTORY "${bad_changes}")
+file(WRITE "${bad_changes}/syntax.json"
+  "// a comma too many\n{\"changes\": [\n  {\"step\": 5, \"add_obstacles\": {\"from\": [3, 6], \"to\": [4, 6]},}\n]}\n")
+file(WRITE "${bad_changes}/kind.json"
+  "{\"changes\": [{\"step\": 5, \"add_wall\": {\"from\": [3, 6], \"to\": [4, 6]}}]}\n")
+file(WRITE "${bad_changes}/outside.json"
+  "{\"changes\": [{\"step\": 5, \"add_obstacles\": {\"from\": [3, 6], \"to\": [4, 6]}},\n"
+  " {\"step\": 10, \"add_obstacles\": {\"from\": [4, 9], \"to\": [5, 9]}}]}\n")
+file(WRITE "${bad_changes}/step.json"
+  "{\"changes\": [{\"step\": 2.5, \"add_obstacles\": {\"from\": [3, 6], \"to\": [4, 6]}}]}\n")
+abt_bench_cli_test(changes_missing_file FAIL
+  ARGS --problem tag --changes ${bad_changes}/no-such-file.json --episodes 10
+  STDERR "no-such-file.json' cannot be read: No such file or directory")
+abt_bench_cli_test(changes_syntax_error FAIL
+  ARGS --problem tag --changes ${bad_changes}/syntax.json --episodes 10
+  STDERR "syntax.json: not valid JSON: parse error at line 3, column")
+abt_bench_cli_test(changes_unknown_kind FAIL
+  ARGS --problem tag --changes ${bad_changes}/kind.json --episodes 10
+  STDERR "kind.json: changes[0].add_wall: unknown kind of change \"add_wall\" for tag")
+abt_bench_cli_test(changes_cell_outside_map FAIL
+  ARGS --problem tag --changes ${bad_changes}/outside.json --episodes 10
+  STDERR "outside.json: changes[1].add_obstacles: abt::models::Tag: cell (5, 9) is outside the 5 x 10 map")
+abt_bench_cli_test(changes_fractional_step FAIL
+  ARGS --problem tag --changes ${bad_changes}/step.json --episodes 10
+  STDERR "step.json: changes[0].step: expected a whole number >= 0")
+abt_bench_cli_test(changes_wrong_problem FAIL
+  ARGS --problem rocksample --changes ${changes_dir}/tag-mid-wall.json --episodes 10
+  STDERR "tag-mid-wall.json is for the problem 'tag'")
+abt_bench_cli_test(changes_tiger FAIL
+  ARGS --problem tiger --changes ${changes_dir}/tag-mid-wall.json --episodes 10
+  STDERR "tiger does not support model changes")
+abt_bench_cli_test(rebuild_without_changes FAIL
+  ARGS --problem tag --rebuild-on-changes --episodes 10
+  STDERR "--rebuild-on-changes needs --changes FILE")
+
+# --json with --changes: every record has the change file, the handling and
+# one change record per change step the run reached.
+add_test(NAME abt_bench.cli.changes_json
+  COMMAND "${CMAKE_COMMAND}"
+    "-DBENCH=$<TARGET_FILE:abt-bench>"
+    "-DCHANGES=${changes_dir}/tag-mid-wall.json"
+    "-DFILE=${CMAKE_CURRENT_BINARY_DIR}/changes_json_test.jsonl"
+    -P "${CMAKE_CURRENT_SOURCE_DIR}/check_changes_json.cmake")
 
 # Two benchmarks appending to one file: 2 + 3 lines, each a JSON record.
 add_test(NAME abt_bench.cli.json_lines

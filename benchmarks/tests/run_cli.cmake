@@ -1,6 +1,7 @@
 # Runs abt-bench and checks its exit status and output (see abt_bench_cli_test).
 # -DBENCH=<program> -DARGS=<arguments separated by |> -DEXPECT_EXIT=zero|nonzero
-# -DEXPECT_STDOUT=<text> -DEXPECT_STDERR=<text> (plain substrings, may be empty)
+# -DEXPECT_STDOUT=<texts> -DEXPECT_STDERR=<texts> (plain substrings separated
+# by |, each of which must appear; may be empty)
 
 string(REPLACE "|" ";" args "${ARGS}")
 execute_process(COMMAND "${BENCH}" ${args}
@@ -33,10 +34,14 @@ foreach(stream IN ITEMS STDOUT STDERR)
   else()
     set(text "${err}")
   endif()
-  if(NOT "${EXPECT_${stream}}" STREQUAL "")
-    string(FIND "${text}" "${EXPECT_${stream}}" at)
-    if(at EQUAL -1)
-      message(FATAL_ERROR "abt-bench ${shown}: ${stream} does not contain '${EXPECT_${stream}}':\n${text}")
+  # Several texts are separated by |; each must appear.
+  string(REPLACE "|" ";" expected "${EXPECT_${stream}}")
+  foreach(part IN LISTS expected)
+    if(NOT "${part}" STREQUAL "")
+      string(FIND "${text}" "${part}" at)
+      if(at EQUAL -1)
+        message(FATAL_ERROR "abt-bench ${shown}: ${stream} does not contain '${part}':\n${text}")
+      endif()
     endif()
-  endif()
+  endforeach()
 endforeach()
