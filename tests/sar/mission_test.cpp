@@ -186,6 +186,23 @@ TEST(Mission, OffboardEndsOnTheMeasuredConfidence) {
   EXPECT_GT(reported, 0);
 }
 
+TEST(Mission, ThePlannersTreeIsRepairedForTheGroundTheCameraSees) {
+  // Each step's footprints reach the planner's model as GroundSeen changes:
+  // over a few offboard missions some steps repair episodes, and a step's
+  // repair time is part of its planning time.
+  std::size_t repaired = 0;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const RunRecord run = abt::sar::run_mission(trial(), quick(FlightMode::offboard),
+                                                trial().world.site("L1").position, "L1", seed);
+    for (const auto& step : run.steps) {
+      repaired += step.episodes_repaired;
+      EXPECT_GE(step.repair_ms, 0.0);
+      EXPECT_LE(step.repair_ms + step.update_ms, step.planning_ms + 1e-9) << "step " << step.step;
+    }
+  }
+  EXPECT_GT(repaired, 0U);
+}
+
 TEST(Mission, HybridInspectsTheVictimItSees) {
   // At L1 in the open, the survey passes over the victim; the inspection that
   // follows starts near it, and most runs confirm it there.

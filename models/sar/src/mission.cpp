@@ -149,7 +149,11 @@ class Flight {
                                 all.end());
     }
     ++record_.frames;
-    if (at.z() > 0.0) seen_->mark_seen(project_footprint(scenario_.camera, at, truth.yaw));
+    if (at.z() > 0.0) {
+      const Footprint footprint = project_footprint(scenario_.camera, at, truth.yaw);
+      seen_->mark_seen(footprint);
+      if (seen_->cells_under(footprint) > 0) not_yet_planned_.push_back(GroundSeen{footprint});
+    }
   }
 
   void sample_path(bool planning) {
@@ -234,7 +238,11 @@ class Flight {
   /// confirms (true), discards, times out or crashes.
   bool plan(const VictimPrior& prior, std::size_t max_steps, bool inspection) {
     SearchProblem problem = make_problem(scenario_);
-    problem.seen = seen_;
+    // The planner's model gets a copy of the seen map, and is told of what
+    // the camera sees after this as model changes, so that the tree it has
+    // planned is repaired, not left with the rewards of an older map.
+    problem.seen = std::make_shared<const FootprintMap>(*seen_);
+    not_yet_planned_.clear();
     problem.prior = prior;
     problem.start = clamp_into_area(reported());
     commanded_ = problem.start;
@@ -297,6 +305,12 @@ class Flight {
         return plan(prior, max_steps - step - 1, inspection);
       }
       rec.update_ms = milliseconds_since(start);
+      if (!not_yet_planned_.empty()) {
+        const auto repair_start = std::chrono::steady_clock::now();
+        rec.episodes_repaired = solver.apply_changes(not_yet_planned_).episodes_repaired;
+        not_yet_planned_.clear();
+        rec.repair_ms = milliseconds_since(repair_start);
+      }
       // Against the wall clock the step's deadline covers the update too:
       // planning gets what the update left of it (and nothing if it took all).
       ImproveResult improved;
@@ -422,6 +436,8 @@ class Flight {
   Autopilot autopilot_;
   ObservationServer server_;
   std::shared_ptr<FootprintMap> seen_;
+  /// The ground seen since the planner's model last heard of it.
+  std::vector<SearchChange> not_yet_planned_;
   RunRecord record_;
   Eigen::Vector3d commanded_ = Eigen::Vector3d::Zero();  ///< the planner's setpoint
   double frame_period_ = 0.1;

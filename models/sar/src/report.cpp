@@ -837,6 +837,8 @@ void write_run_json(std::ostream& out, const Scenario& scenario, const RunRecord
                      {"frames", s.frames},
                      {"planning_ms", s.planning_ms},
                      {"update_ms", s.update_ms},
+                     {"repair_ms", s.repair_ms},
+                     {"episodes_repaired", s.episodes_repaired},
                      {"episodes", s.episodes},
                      {"particles", s.particles},
                      {"update", s.update}});

@@ -140,6 +140,10 @@ struct StepRecord {
   std::size_t frames = 0;         ///< frames the observation aggregates
   double planning_ms = 0.0;       ///< wall time of the update and improve() for this step (ms)
   double update_ms = 0.0;         ///< of which the belief update (ms)
+  /// Of which the tree's repair for the ground the camera saw during the step
+  /// (ms): the planner's model is told of it as GroundSeen changes.
+  double repair_ms = 0.0;
+  std::size_t episodes_repaired = 0;  ///< episodes that repair recomputed
   std::size_t episodes = 0;
   std::size_t particles = 0;  ///< root particles after the update
   std::string update;         ///< the update's status
