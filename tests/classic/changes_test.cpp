@@ -206,6 +206,34 @@ TEST(TagChanges, AffectedFlagsOnHandPickedStates) {
 /// Every state over the cells free before or after `change` is applied to
 /// `before`, every action, `kSamples` draws each: whatever differs must be
 /// flagged. Returns how many states got each flag, for a sanity check.
+std::string text(const RockSampleState& s);  // below, with the RockSample tests
+
+/// Steps `before` and `after` from `s` with `a`, `samples` times, on two
+/// engines in step (the models draw alike, so each pair of steps starts from
+/// one engine state and only a real difference shows), and requires the
+/// `transition` flag wherever the next state or the end differs and `reward`
+/// wherever the reward does; `also(old_step, new_step)` checks the rest.
+template <class M, class Also>
+void expect_step_differences_flagged(const M& before, const M& after, const typename M::State& s,
+                                     const typename M::Action& a, Affected flags, abt::Rng first,
+                                     int samples, const std::string& where, Also also) {
+  abt::Rng second = first;
+  for (int sample = 0; sample < samples; ++sample) {
+    const auto old_step = before.step(s, a, first);
+    const auto new_step = after.step(s, a, second);
+    if (!(old_step.next_state == new_step.next_state) || old_step.terminal != new_step.terminal) {
+      EXPECT_TRUE(has(flags, Affected::transition))
+          << where << ", " << to_string(a) << ": next state " << text(old_step.next_state)
+          << " became " << text(new_step.next_state);
+    }
+    if (old_step.reward != new_step.reward) {
+      EXPECT_TRUE(has(flags, Affected::reward)) << where << ", " << to_string(a) << ": reward "
+                                                << old_step.reward << " became " << new_step.reward;
+    }
+    also(old_step, new_step);
+  }
+}
+
 std::map<std::string, int> check_tag_flags(const Tag& before, const TagChange& change) {
   // Every branch of a step has probability >= 0.2: one is missed with
   // probability 0.8^100.
@@ -244,29 +272,18 @@ std::map<std::string, int> check_tag_flags(const Tag& before, const TagChange& c
               has(flags, Affected::heuristic))
         << where;
     for (const TagAction a : Tag::kActions) {
-      // Two engines in step: before and after draw alike (the draws do not
-      // depend on the walls), so each pair of steps starts from one engine
-      // state; a divergence would only show up as a (false) difference.
-      abt::Rng first(static_cast<std::uint64_t>(static_cast<int>(a)) + 1);
-      abt::Rng second = first;
-      for (int sample = 0; sample < kSamples; ++sample) {
-        const auto old_step = before.step(s, a, first);
-        const auto new_step = after.step(s, a, second);
-        if (!(old_step.next_state == new_step.next_state) ||
-            old_step.terminal != new_step.terminal) {
-          EXPECT_TRUE(has(flags, Affected::transition))
-              << where << ", " << to_string(a) << ": next state " << text(old_step.next_state)
-              << " became " << text(new_step.next_state);
-        }
-        if (old_step.reward != new_step.reward) {
-          EXPECT_TRUE(has(flags, Affected::reward)) << where << ", " << to_string(a);
-        }
-        if (old_step.next_state == new_step.next_state &&
-            !(old_step.observation == new_step.observation)) {
-          EXPECT_TRUE(has(after.affected(change, new_step.next_state), Affected::observation))
-              << where << ", " << to_string(a) << ": observation of " << text(new_step.next_state);
-        }
-      }
+      // The draws do not depend on the walls: the engines stay in step.
+      const abt::Rng engine(static_cast<std::uint64_t>(static_cast<int>(a)) + 1);
+      expect_step_differences_flagged(
+          before, after, s, a, flags, engine, kSamples, where,
+          [&](const auto& old_step, const auto& new_step) {
+            if (old_step.next_state == new_step.next_state &&
+                !(old_step.observation == new_step.observation)) {
+              EXPECT_TRUE(has(after.affected(change, new_step.next_state), Affected::observation))
+                  << where << ", " << to_string(a) << ": observation of "
+                  << text(new_step.next_state);
+            }
+          });
     }
   }
   return counts;
@@ -713,29 +730,16 @@ void check_rocksample_flags(const RockSample& before, const RockSampleChange& ch
             EXPECT_TRUE(has(flags, Affected::observation)) << where << ", " << to_string(a);
           }
           // Engines in step, as for Tag: before and after draw alike.
-          abt::Rng first(7);
-          abt::Rng second = first;
           abt::Rng third(8);
           abt::Rng fourth = third;
-          for (int sample = 0; sample < kSamples; ++sample) {
-            const auto old_step = before.step(s, a, first);
-            const auto new_step = after.step(s, a, second);
-            if (!(old_step.next_state == new_step.next_state) ||
-                old_step.terminal != new_step.terminal) {
-              EXPECT_TRUE(has(flags, Affected::transition))
-                  << where << ", " << to_string(a) << ": next state " << text(old_step.next_state)
-                  << " became " << text(new_step.next_state);
-            }
-            if (old_step.reward != new_step.reward) {
-              EXPECT_TRUE(has(flags, Affected::reward))
-                  << where << ", " << to_string(a) << ": reward " << old_step.reward << " became "
-                  << new_step.reward;
-            }
-            // Arriving in s: the observation drawn from the same engine.
-            if (!(before.observe(s, a, third) == after.observe(s, a, fourth))) {
-              EXPECT_TRUE(has(flags, Affected::observation)) << where << ", " << to_string(a);
-            }
-          }
+          expect_step_differences_flagged(
+              before, after, s, a, flags, abt::Rng(7), kSamples, where,
+              [&](const auto&, const auto&) {
+                // Arriving in s: the observation drawn from the same engine.
+                if (!(before.observe(s, a, third) == after.observe(s, a, fourth))) {
+                  EXPECT_TRUE(has(flags, Affected::observation)) << where << ", " << to_string(a);
+                }
+              });
         }
       }
     }

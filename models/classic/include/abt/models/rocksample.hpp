@@ -70,6 +70,7 @@
 #include "abt/change.hpp"
 #include "abt/errors.hpp"
 #include "abt/model.hpp"
+#include "abt/models/detail/cell_text.hpp"
 #include "abt/random.hpp"
 
 namespace abt::models {
@@ -568,16 +569,7 @@ class RockSample {
                                         "(11, 11) and (15, 15), or give the positions explicitly");
   }
 
-  static std::string cell_text(RockSampleCell cell) {
-    // Built by appending: GCC 12 at -O3 warns falsely (-Wrestrict) on
-    // "(" + std::string.
-    std::string text = "(";
-    text += std::to_string(cell.row);
-    text += ", ";
-    text += std::to_string(cell.col);
-    text += ")";
-    return text;
-  }
+  static std::string cell_text(RockSampleCell cell) { return detail::cell_text(cell.row, cell.col); }
 
   void validate() const {
     if (size_ < 1 || size_ > kMaxSize) {

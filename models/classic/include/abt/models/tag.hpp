@@ -56,6 +56,7 @@
 #include "abt/change.hpp"
 #include "abt/errors.hpp"
 #include "abt/model.hpp"
+#include "abt/models/detail/cell_text.hpp"
 #include "abt/random.hpp"
 
 namespace abt::models {
@@ -358,14 +359,7 @@ class Tag {
     return std::uint64_t{1} << static_cast<unsigned>(row * kCols + col);
   }
 
-  static std::string cell_text(TagCell cell) {
-    std::string text = "(";
-    text += std::to_string(cell.row);
-    text += ", ";
-    text += std::to_string(cell.col);
-    text += ")";
-    return text;
-  }
+  static std::string cell_text(TagCell cell) { return detail::cell_text(cell.row, cell.col); }
 
   static std::uint64_t rectangle_mask(const Change& change) {
     std::uint64_t mask = 0;
