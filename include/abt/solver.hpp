@@ -1042,13 +1042,15 @@ class Solver {
                       touched.end());
       } else {
         std::uint32_t start = 0;
-        for (std::uint32_t e = 0; e < entries_.size(); ++e) {
-          const Entry& entry = entries_[e];
-          if (e == 0 || entries_[e - 1].action_node == kNone) start = e;
-          if (entry.belief == kNone || state_flags_[entry.state] == Affected::none) continue;
+        bool starts_episode = true;
+        entries_.for_each([&](std::size_t i, const Entry& entry) {
+          const auto e = static_cast<std::uint32_t>(i);
+          if (starts_episode) start = e;
+          starts_episode = entry.action_node == kNone;
+          if (entry.belief == kNone || state_flags_[entry.state] == Affected::none) return;
           ++result.entries_affected;
           if (touched.empty() || touched.back().first != start) touched.emplace_back(start, e);
-        }
+        });
       }
     } else {
       // The reference: every episode, every entry, asking the model again.

@@ -39,6 +39,17 @@ class ChunkedVector {
     (*this)[size_++] = value;
   }
 
+  /// Calls f(i, element) for every element in order, a block at a time (no
+  /// index arithmetic per element: for whole-array passes).
+  template <class F>
+  void for_each(F&& f) const {
+    for (std::size_t b = 0, first = 0; first < size_; ++b, first += kBlock) {
+      const T* block = blocks_[b].get();
+      const std::size_t n = size_ - first < kBlock ? size_ - first : kBlock;
+      for (std::size_t i = 0; i < n; ++i) f(first + i, block[i]);
+    }
+  }
+
   /// Keeps the first `n` elements (n <= size()) and frees the blocks past them.
   void truncate(std::size_t n) {
     size_ = n;
