@@ -151,8 +151,10 @@ class Flight {
     ++record_.frames;
     if (at.z() > 0.0) {
       const Footprint footprint = project_footprint(scenario_.camera, at, truth.yaw);
+      const std::size_t seen_before = seen_->seen_cells();
       seen_->mark_seen(footprint);
-      if (seen_->cells_under(footprint) > 0) not_yet_planned_.push_back(GroundSeen{footprint});
+      // Only a frame that saw new ground changes the planner's model.
+      if (seen_->seen_cells() > seen_before) not_yet_planned_.push_back(GroundSeen{footprint});
     }
   }
 
