@@ -470,18 +470,29 @@ TEST(ApplyChanges, NoiseChangeReroutesEpisodes) {
   solver.check_consistency();
 }
 
-TEST(ApplyChanges, AfterAnUpdateDeletedParticlesAreRelocated) {
-  abt::Solver<Walk> solver(exact_walk(), walk_options(6));
-  solver.improve(abt::Budget::episodes(500));
-  // Move right from wherever the agent is, and observe "not at the goal" in
-  // the cell reached: pick the observation from a stored particle.
+/// What `move_right` saw.
+struct MovedRight {
+  Walk::Observation observation;
+  abt::UpdateStatus status;
+};
+
+/// Moves right from a stored particle that does not reach the goal there, and
+/// updates the solver with the observation (so "not at the goal").
+MovedRight move_right(abt::Solver<Walk>& solver, std::uint64_t seed) {
   Walk::State s0;
   for (const Walk::State& s : solver.root_particles()) {
     if (s.pos <= 5 && s.goal != s.pos + 1) s0 = s;
   }
-  abt::Rng rng(1);
+  abt::Rng rng(seed);
   const auto st = solver.model().step(s0, 1, rng);
-  ASSERT_NE(solver.update(1, st.observation).status, abt::UpdateStatus::depleted);
+  return {st.observation, solver.update(1, st.observation).status};
+}
+
+TEST(ApplyChanges, AfterAnUpdateDeletedParticlesAreRelocated) {
+  abt::Solver<Walk> solver(exact_walk(), walk_options(6));
+  solver.improve(abt::Budget::episodes(500));
+  const MovedRight st = move_right(solver, 1);
+  ASSERT_NE(st.status, abt::UpdateStatus::depleted);
   const std::size_t particles = solver.stats().root_particles;
   // Block a cell that some particle's goal is in, but not the agent's cell.
   int goal_cell = -1;
@@ -513,13 +524,8 @@ TEST(ApplyChanges, RebuildKeepsTheRootParticlesAndRerunsAsManyEpisodes) {
 TEST(ApplyChanges, RebuildAfterAnUpdateRunsEachEpisodeAgainFromItsStart) {
   abt::Solver<Walk> solver(exact_walk(), walk_options(12));
   solver.improve(abt::Budget::episodes(600));
-  Walk::State s0;
-  for (const Walk::State& s : solver.root_particles()) {
-    if (s.pos <= 5 && s.goal != s.pos + 1) s0 = s;
-  }
-  abt::Rng rng(2);
-  const auto st = solver.model().step(s0, 1, rng);
-  ASSERT_NE(solver.update(1, st.observation).status, abt::UpdateStatus::depleted);
+  const MovedRight st = move_right(solver, 2);
+  ASSERT_NE(st.status, abt::UpdateStatus::depleted);
   solver.improve(abt::Budget::episodes(400));
   const auto before = solver.root_particles();
   const std::vector<Walk::Change> change{{Kind::reward, st.observation.pos, -2.0}};
