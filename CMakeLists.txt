@@ -79,6 +79,13 @@ if(EXISTS "${PROJECT_SOURCE_DIR}/models/classic/CMakeLists.txt")
   add_subdirectory(models/classic)
 endif()
 
+# abt::pomdp_file (the .pomdp / .pomdpx readers) needs zlib and pugixml
+# (scripts/install-deps.sh installs them); ABT_BUILD_POMDP_FILE=OFF leaves it out.
+option(ABT_BUILD_POMDP_FILE "Build abt::pomdp_file, the .pomdp and .pomdpx readers" ON)
+if(ABT_BUILD_POMDP_FILE AND EXISTS "${PROJECT_SOURCE_DIR}/models/pomdp_file/CMakeLists.txt")
+  add_subdirectory(models/pomdp_file)
+endif()
+
 # abt::sar needs Eigen, OctoMap, GeographicLib, yaml-cpp and nlohmann-json
 # (scripts/install-deps.sh installs them); ABT_BUILD_SAR=OFF leaves it out.
 option(ABT_BUILD_SAR "Build abt::sar, the UAV victim-search plugin" ON)

@@ -16,6 +16,9 @@ packages=(
   libbenchmark-dev
   libcli11-dev
   nlohmann-json3-dev
+  # abt::pomdp_file (models/pomdp_file): gzipped files, POMDPX
+  zlib1g-dev
+  libpugixml-dev
   # abt::sar (models/sar) and its tests
   libeigen3-dev
   liboctomap-dev

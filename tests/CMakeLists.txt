@@ -9,6 +9,10 @@ foreach(part IN ITEMS support core solver classic package compile_fail examples)
   endif()
 endforeach()
 
+if(TARGET abt::pomdp_file)
+  add_subdirectory(pomdp_file)
+endif()
+
 if(TARGET abt::sar)
   add_subdirectory(sar)
 endif()
