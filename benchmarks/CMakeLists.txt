@@ -44,6 +44,14 @@ if(TARGET abt::sar)
 else()
   target_compile_definitions(abt_bench_problems PRIVATE ABT_BENCH_HAVE_SAR=0)
 endif()
+# The file row (--problem file --file PATH) is there when abt::pomdp_file is
+# built (ABT_BUILD_POMDP_FILE, on by default).
+if(TARGET abt::pomdp_file)
+  target_link_libraries(abt_bench_problems PRIVATE abt::pomdp_file)
+  target_compile_definitions(abt_bench_problems PRIVATE ABT_BENCH_HAVE_POMDP_FILE=1)
+else()
+  target_compile_definitions(abt_bench_problems PRIVATE ABT_BENCH_HAVE_POMDP_FILE=0)
+endif()
 
 # ---- the programs ---------------------------------------------------------------
 
@@ -62,6 +70,15 @@ if(TARGET abt::sar)
     micro/occupancy_micro.cpp)
   target_link_libraries(abt-sar-micro PRIVATE
     abt::sar benchmark::benchmark abt_warnings abt_sanitize)
+endif()
+
+# Loading problem files and the tabular model's step, when abt::pomdp_file is built.
+if(TARGET abt::pomdp_file)
+  add_executable(abt-pomdp-micro micro/pomdp_file_micro.cpp)
+  target_link_libraries(abt-pomdp-micro PRIVATE
+    abt::pomdp_file benchmark::benchmark abt_warnings abt_sanitize)
+  target_compile_definitions(abt-pomdp-micro PRIVATE
+    ABT_POMDP_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data/pomdp")
 endif()
 
 if(ABT_INSTALL)

@@ -7,6 +7,7 @@
 #include <charconv>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <sstream>
 
 #include "abt_bench/format.hpp"
@@ -47,6 +48,30 @@ std::string join_sizes(const std::vector<Size>& sizes) {
   return out;
 }
 
+/// `text` broken at spaces into lines of at most `width` columns (a longer
+/// word stands alone), the later lines indented by `indent` spaces; no
+/// trailing newline.
+std::string wrap(std::string_view text, std::size_t width, std::size_t indent) {
+  std::string out, line;
+  bool has_word = false;  // the line holds a word, not just the indent
+  std::size_t start = 0;
+  while (start < text.size()) {
+    std::size_t end = text.find(' ', start);
+    if (end == std::string_view::npos) end = text.size();
+    const std::string_view word = text.substr(start, end - start);
+    if (has_word && line.size() + 1 + word.size() > width) {
+      out += line + "\n";
+      line = std::string(indent, ' ');
+      has_word = false;
+    }
+    if (has_word) line += ' ';
+    line += word;
+    has_word = true;
+    start = end + 1;
+  }
+  return out + line;
+}
+
 LeafValuation parse_leaf(std::string_view text) {
   if (text == "auto") return LeafValuation::automatic;
   if (text == "heuristic") return LeafValuation::heuristic;
@@ -63,7 +88,7 @@ Clock parse_clock(std::string_view text) {
 /// The text given for the options the user set, by option.
 struct RawArguments {
   std::string problem, size, runs, episodes, time_ms, seed, max_steps, json;
-  std::string exploration, min_particles, max_depth, leaf, clock, changes;
+  std::string exploration, min_particles, max_depth, leaf, clock, changes, file;
   bool rebuild_on_changes = false;
   bool per_run = false;
   bool no_progress = false;
@@ -100,6 +125,25 @@ BenchConfig validate(const RawArguments& raw, const CLI::App& app,
     config.size = size;
   } else if (!problem->sizes.empty()) {
     config.size = problem->sizes.front();
+  }
+
+  if (given("--file")) {
+    if (raw.file.empty()) throw UsageError("--file '' is not a file name");
+    if (!problem->takes_file) {
+      std::string readers;
+      for (const auto& p : problems) {
+        if (p.takes_file) readers += (readers.empty() ? "--problem " : " or ") + p.name;
+      }
+      throw UsageError("--file " + in_quotes(raw.file) + " given, but " + problem->name +
+                       " reads no file (" +
+                       (readers.empty() ? "no problem of this build does"
+                                        : "--file goes with " + readers) +
+                       ")");
+    }
+    config.file_path = raw.file;
+  } else if (problem->takes_file) {
+    throw UsageError("--problem " + problem->name +
+                     " needs --file PATH: the .pomdp or .pomdpx file to solve");
   }
 
   config.runs = parse_integer("--runs", raw.runs, 1);
@@ -235,6 +279,10 @@ std::string_view name_of(ChangeHandling how) {
 }
 
 std::string problem_label(const BenchConfig& config) {
+  if (!config.file_path.empty()) {
+    const std::string name = std::filesystem::path(config.file_path).filename().string();
+    return config.problem + " " + (name.empty() ? config.file_path : name);
+  }
   return config.size ? config.problem + "(" + to_string(*config.size) + ")" : config.problem;
 }
 
@@ -269,15 +317,22 @@ std::string format_problem_list(std::span<const ProblemInfo> problems) {
   Table table({{"problem"}, {"sizes"}, {"exploration", Align::right}, {"max depth"},
                {"min particles", Align::right}, {"leaf"}, {"max steps", Align::right},
                {"description"}});
+  std::string notes;
   for (const auto& p : problems) {
     const ProblemDefaults& d = p.defaults;
+    // What follows the model cannot be a number here: the row says how it is
+    // computed under the table.
+    const bool from_model = !p.model_defaults.empty();
     table.add_row({p.name, p.sizes.empty() ? "-" : join_sizes(p.sizes),
-                   format_number(d.exploration),
-                   std::to_string(d.max_depth) + (d.horizon_from_start ? " from start" : " from current"),
+                   from_model ? "from model" : format_number(d.exploration),
+                   from_model ? "from model"
+                              : std::to_string(d.max_depth) +
+                                    (d.horizon_from_start ? " from start" : " from current"),
                    format_count(d.min_particles), std::string(name_of(d.leaf)),
-                   std::to_string(d.max_steps), p.summary});
+                   from_model ? "from model" : std::to_string(d.max_steps), p.summary});
+    if (from_model) notes += "\n" + wrap(p.name + ": " + p.model_defaults, 100, 2) + "\n";
   }
-  return table.render();
+  return table.render() + notes;
 }
 
 ParseOutcome parse_command_line(std::span<const std::string> args,
@@ -290,7 +345,7 @@ ParseOutcome parse_command_line(std::span<const std::string> args,
   CLI::App app{
       "abt-bench: plans POMDPs with the ABT solver and reports the mean discounted\n"
       "return with its standard error, planning time and throughput.\n\n"
-      "  abt-bench --problem tiger|tag|rocksample|sar [--size n,k] [--runs N]\n"
+      "  abt-bench --problem tiger|tag|rocksample|sar|file [--size n,k] [--file PATH] [--runs N]\n"
       "            (--episodes E | --time-ms T) [--seed S] [--max-steps M] [--json FILE]\n"
       "            [--exploration C] [--min-particles P] [--max-depth D]\n"
       "            [--leaf auto|heuristic|rollout] [--clock cpu|wall]\n"
@@ -300,6 +355,9 @@ ParseOutcome parse_command_line(std::span<const std::string> args,
       ->type_name("NAME");
   app.add_option("--size", raw.size, "Problem size n,k (rocksample: 7,8 by default, also 11,11 and 15,15)")
       ->type_name("N,K");
+  app.add_option("--file", raw.file,
+                 "With --problem file: the .pomdp or .pomdpx file to solve (gzipped or not)")
+      ->type_name("PATH");
   app.add_option("--runs", raw.runs, "Independent runs (simulated episodes), one after another")
       ->type_name("N")
       ->capture_default_str();

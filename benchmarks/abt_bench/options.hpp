@@ -57,6 +57,13 @@ struct ProblemInfo {
   std::vector<Size> sizes;     ///< accepted --size values, the default first; empty: none
   ProblemDefaults defaults;
   bool supports_changes = false;  ///< the model is changeable: --changes may be given
+  /// The model is read from --file PATH (the file row): --file is required
+  /// with this problem and rejected with every other.
+  bool takes_file = false;
+  /// For a row whose defaults follow its model (the file row), how they are
+  /// computed, for --list and --help; `defaults` then matters only for what
+  /// does not depend on the model. Empty: the defaults are `defaults`.
+  std::string model_defaults = {};
 };
 
 /// What the user asked for, validated.
@@ -77,6 +84,7 @@ struct BenchConfig {
   bool per_run = false;      ///< print one table row per run
   bool progress = true;      ///< show a progress bar when stderr is a terminal
   std::string changes_path;  ///< --changes FILE; empty: no model changes
+  std::string file_path;     ///< --file PATH, the model file of the file row; empty otherwise
   /// How the solver follows the changes: repair, or rebuild with
   /// --rebuild-on-changes.
   ChangeHandling change_handling = ChangeHandling::repair;
@@ -126,10 +134,13 @@ struct Settings {
 [[nodiscard]] std::string_view name_of(EpisodeEnd end);
 [[nodiscard]] std::string_view name_of(ChangeHandling how);  ///< "repair", "replay", "rebuild"
 
-/// "rocksample(7,8)", or just the name for a problem without a size.
+/// "rocksample(7,8)", "file tiger.95.POMDP" (the file's name without its
+/// folder), or just the name for a problem without a size or file.
 [[nodiscard]] std::string problem_label(const BenchConfig& config);
 
-/// One line per problem with its sizes and default settings.
+/// One line per problem with its sizes and default settings; a row whose
+/// defaults follow its model shows "from model" for those and, under the
+/// table, how they are computed.
 [[nodiscard]] std::string format_problem_list(std::span<const ProblemInfo> problems);
 
 }  // namespace abt::bench

@@ -1,6 +1,7 @@
 #include "abt_bench/problems.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <initializer_list>
 #include <limits>
@@ -13,6 +14,10 @@
 #include <vector>
 
 #include "abt/models/classic.hpp"
+#if ABT_BENCH_HAVE_POMDP_FILE
+#include "abt/pomdp_file/read.hpp"
+#include "abt/pomdp_file/tabular_model.hpp"
+#endif
 #if ABT_BENCH_HAVE_SAR
 #include "abt/sar/scenario.hpp"
 #include "abt/sar/victim_search.hpp"
@@ -27,23 +32,34 @@ namespace abt::bench {
 
 namespace {
 
+/// The runner of `model` (shared by the runs: a model is a const value, and
+/// RockSample's heuristic table is costly to build) with the given settings.
+template <class Model>
+std::function<EpisodeRunner(const Settings&)> runner_of(std::shared_ptr<const Model> model,
+                                                        std::string reference) {
+  return [model, reference](const Settings& settings) {
+    EpisodeRunner runner;
+    runner.reference = reference;
+    runner.run = [model, settings](std::uint64_t seed) {
+      return run_episode(*model, settings.solver, settings.run, seed);
+    };
+    return runner;
+  };
+}
+
 /// A row for model type `Model`: `make(size)` builds the model, `reference(model)`
-/// describes a value to compare with (or returns "").
+/// describes a value to compare with (or returns ""); the defaults are the row's.
 template <class Model, class Make, class Reference>
 Problem row(ProblemInfo info, Make make, Reference reference) {
-  return Problem{std::move(info),
-                 [make, reference](const std::optional<Size>& size, const Settings& settings) {
-                   // Built once per benchmark and shared by the runs: a model is a
-                   // const value, and RockSample's heuristic table is costly to build.
-                   auto model = std::make_shared<const Model>(make(size));
-                   EpisodeRunner runner;
-                   runner.reference = reference(*model);
-                   runner.run = [model, settings](std::uint64_t seed) {
-                     return run_episode(*model, settings.solver, settings.run, seed);
-                   };
-                   return runner;
-                 },
-                 {}};
+  Problem problem{std::move(info), {}};
+  problem.load = [make, reference, defaults = problem.info.defaults](const ModelRequest& request) {
+    auto model = std::make_shared<const Model>(make(request.size));
+    BenchModel built;
+    built.defaults = defaults;
+    built.prepare = runner_of(model, reference(*model));
+    return built;
+  };
+  return problem;
 }
 
 constexpr auto no_reference = [](const auto&) { return std::string(); };
@@ -87,18 +103,13 @@ std::vector<ScheduledChange<typename Model::Change>> build_schedule(
   return schedule;
 }
 
-/// A row for a changeable model: `row`, and `convert(model, entry)` turns a
-/// change file's entry into a `Model::Change` (UsageError naming the entry).
-template <class Model, class Make, class Reference, class Convert>
-Problem changeable_row(ProblemInfo info, Make make, Reference reference, Convert convert) {
-  static_assert(check_changeable_model<Model>());
-  info.supports_changes = true;
-  Problem problem = row<Model>(std::move(info), make, reference);
-  problem.prepare_with_changes = [make, convert](const std::optional<Size>& size,
-                                                 const Settings& settings,
-                                                 const ChangeRequest& request) {
+/// The runner of `model` following the changes of a request, each converted
+/// by `convert` (build_schedule), with the given settings.
+template <class Model, class Convert>
+std::function<EpisodeRunner(const Settings&, const ChangeRequest&)> change_runner_of(
+    std::shared_ptr<const Model> model, Convert convert) {
+  return [model, convert](const Settings& settings, const ChangeRequest& request) {
     using Change = typename Model::Change;
-    auto model = std::make_shared<const Model>(make(size));
     auto schedule = std::make_shared<const std::vector<ScheduledChange<Change>>>(
         build_schedule(*model, request.entries, convert));
     EpisodeRunner runner;  // no reference: it would be the unchanged model's
@@ -107,6 +118,24 @@ Problem changeable_row(ProblemInfo info, Make make, Reference reference, Convert
                          std::span<const ScheduledChange<Change>>(*schedule), how);
     };
     return runner;
+  };
+}
+
+/// A row for a changeable model: `row`, and `convert(model, entry)` turns a
+/// change file's entry into a `Model::Change` (UsageError naming the entry).
+template <class Model, class Make, class Reference, class Convert>
+Problem changeable_row(ProblemInfo info, Make make, Reference reference, Convert convert) {
+  static_assert(check_changeable_model<Model>());
+  info.supports_changes = true;
+  Problem problem{std::move(info), {}};
+  problem.load = [make, reference, convert,
+                  defaults = problem.info.defaults](const ModelRequest& request) {
+    auto model = std::make_shared<const Model>(make(request.size));
+    BenchModel built;
+    built.defaults = defaults;
+    built.prepare = runner_of(model, reference(*model));
+    built.prepare_with_changes = change_runner_of(model, convert);
+    return built;
   };
   return problem;
 }
@@ -192,6 +221,52 @@ sar::SearchChange sar_change(const sar::VictimSearchModel& model, const ChangeEn
     return sar::GroundSeen{model.footprint_at(uav)};
   }
   unknown_kind(entry, "sar", {"obstacle_found", "ground_seen"});
+}
+#endif
+
+#if ABT_BENCH_HAVE_POMDP_FILE
+/// The file row: reads the file once (plain or gzipped, .pomdp or .pomdpx,
+/// told by its content) and takes the defaults from it.
+BenchModel load_file(const ModelRequest& request) {
+  if (request.file.empty()) throw UsageError("--problem file needs --file PATH");
+  pomdp_file::LoadedModel loaded = pomdp_file::read_model_file(request.file);
+  auto model = std::make_shared<const pomdp_file::TabularModel>(std::move(loaded.model));
+  const RewardRange rewards = model->reward_range();
+
+  BenchModel built;
+  built.defaults = file_defaults(model->discount(), rewards);
+  built.details = "|S| " + format_count(model->state_count()) + ", |A| " +
+                  format_count(model->action_count()) + ", |O| " +
+                  format_count(model->observation_count()) + ", discount " +
+                  format_number(model->discount());
+  built.facts = nlohmann::json{{"states", model->state_count()},
+                               {"actions", model->action_count()},
+                               {"observations", model->observation_count()},
+                               {"discount", model->discount()},
+                               {"reward_min", rewards.min},
+                               {"reward_max", rewards.max}};
+  for (const pomdp_file::Warning& w : loaded.warnings) built.warnings.push_back(w.to_string());
+
+  // The value of the start belief when the state is observed, from the
+  // model's heuristic (the fully observed problem's value, what the leaves
+  // take): it bounds what a policy can earn from above, so that a mean return
+  // well above it (by several standard errors) is a bug. It is not a target:
+  // the file's true value is not known to the program.
+  double bound = 0.0;
+  const auto start = model->start_belief();
+  for (std::size_t s = 0; s < start.size(); ++s) {
+    if (start[s] > 0.0) {
+      bound += start[s] * model->heuristic_value(pomdp_file::State{static_cast<std::uint32_t>(s)});
+    }
+  }
+  const std::string horizon =
+      model->discount() < 1.0
+          ? ""
+          : " of " + std::to_string(pomdp_file::TabularOptions{}.mdp_horizon) + " steps";
+  built.prepare =
+      runner_of(model, "V_MDP(b0) = " + format_fixed(bound, 2) + " (the fully observed value" +
+                           horizon + ": an upper bound, not a target)");
+  return built;
 }
 #endif
 
@@ -283,6 +358,23 @@ std::vector<Problem> make_table() {
       no_reference, sar_change));
 #endif
 
+#if ABT_BENCH_HAVE_POMDP_FILE
+  // Any .pomdp or .pomdpx file (--file PATH). No fixed setting fits every
+  // file, so the defaults follow the file (file_defaults, from its discount
+  // and rewards); the ones here are what --list shows and what does not
+  // depend on the file. See file_defaults for why each is what it is.
+  {
+    ProblemInfo info{"file", "a .pomdp or .pomdpx file, gzipped or not (--file PATH)", {},
+                     file_defaults(1.0, RewardRange{0.0, 1.0})};
+    info.takes_file = true;
+    info.model_defaults =
+        "exploration = the span of the file's rewards (max - min; 1 if 0); max depth and max "
+        "steps = the smallest d with discount^d <= 0.01 (90 for 0.95, 17 for 0.75), at most "
+        "1000, counted from the current belief; for discount 1, 100 counted from the start";
+    table.push_back(Problem{std::move(info), load_file});
+  }
+#endif
+
   return table;
 }
 
@@ -305,26 +397,81 @@ const Problem* find_problem(std::string_view name) {
   return it == table.end() ? nullptr : &*it;
 }
 
+std::size_t depth_for_discount(double discount) {
+  // Undiscounted files are finite-horizon problems that give no horizon:
+  // 100 steps, the horizon of the model's own fully observed value
+  // (TabularOptions::mdp_horizon), so that the leaves' value and the run
+  // cover the same steps.
+  if (!(discount < 1.0)) return 100;
+  // Rewards beyond d steps weigh discount^d: at 1% or less they change the
+  // return by less than its noise (Tiger's row: 0.95^90 = 1%). The slack
+  // keeps rounding from adding a step where discount^d is 0.01 exactly
+  // (0.1 x 0.1 is 0.010000000000000002 in binary).
+  // 1000 steps at most: a run costs a planning budget per step, and 0.999
+  // would ask 4603; such a file's runs leave 0.999^1000 = 37% unplanned, so
+  // give it --max-steps and --max-depth of your own.
+  constexpr std::size_t kMaxDepth = 1000;
+  double weight = 1.0;
+  std::size_t depth = 0;
+  while (depth < kMaxDepth && weight > 0.01 * (1.0 + 1e-12)) {
+    weight *= discount;
+    ++depth;
+  }
+  return depth;
+}
+
+ProblemDefaults file_defaults(double discount, RewardRange rewards) {
+  ProblemDefaults d;
+  // UCB's exploration term is in units of return; the span of one step's
+  // rewards is the scale known before planning (Tiger's row: 100 for a span
+  // of 110). A file whose rewards are all equal has nothing to weigh: 1.
+  const double span = rewards.max - rewards.min;
+  d.exploration = std::isfinite(span) && span > 0.0 ? span : 1.0;
+  d.max_depth = depth_for_discount(discount);
+  d.max_steps = d.max_depth;
+  // Discounted files are infinite-horizon problems: the same depth ahead at
+  // every step. An undiscounted run ends after max_steps, so the solver plans
+  // only the steps that are left (TAPIR's Tag setting).
+  d.horizon_from_start = !(discount < 1.0);
+  // The solver's default; the files are small (tens to hundreds of states).
+  d.min_particles = 1000;
+  // The model's heuristic, the fully observed (MDP) value: an upper bound on
+  // every belief's value, computed by the model when it is read.
+  d.leaf = LeafValuation::automatic;
+  return d;
+}
+
 int run_benchmark(const BenchConfig& config, std::ostream& out, std::ostream& err) {
   const Problem* problem = find_problem(config.problem);
   if (problem == nullptr) throw UsageError("--problem '" + config.problem + "' is not a known problem");
-  const Settings settings = resolve_settings(config, problem->info.defaults);
+  if (!config.changes_path.empty() && !problem->info.supports_changes) {
+    throw UsageError("--changes given, but " + problem->info.name +
+                     " does not support model changes");
+  }
+  if (problem->info.takes_file != !config.file_path.empty()) {
+    throw UsageError(problem->info.takes_file
+                         ? "--problem " + problem->info.name + " needs --file PATH"
+                         : "--file given, but " + problem->info.name + " reads no file");
+  }
+
+  // The model first (read once, for a file), since its defaults may follow it.
+  const BenchModel model = problem->load(ModelRequest{config.size, config.file_path});
+  for (const std::string& warning : model.warnings) {
+    err << "abt-bench: warning: " << warning << '\n';
+  }
+  const Settings settings = resolve_settings(config, model.defaults);
 
   // A change file is read and checked against the model before anything is
   // written or run.
   std::optional<ChangeFile> changes;
   EpisodeRunner runner;
   if (!config.changes_path.empty()) {
-    if (!problem->prepare_with_changes) {
-      throw UsageError("--changes given, but " + problem->info.name +
-                       " does not support model changes");
-    }
     changes = read_change_file(config.changes_path);
     check_change_file_matches(*changes, config);
-    runner = problem->prepare_with_changes(config.size, settings,
-                                           ChangeRequest{changes->entries, config.change_handling});
+    runner = model.prepare_with_changes(settings,
+                                        ChangeRequest{changes->entries, config.change_handling});
   } else {
-    runner = problem->prepare(config.size, settings);
+    runner = model.prepare(settings);
   }
 
   std::ofstream json;
@@ -338,7 +485,9 @@ int run_benchmark(const BenchConfig& config, std::ostream& out, std::ostream& er
       const std::uint64_t seed = derive_seed(config.seed, i);
       RunFigures figures = figures_of(runner.run(seed), i, seed);
       figures.max_rss_bytes = peak_rss_bytes();
-      if (json.is_open()) write_json_line(json, run_record(config, settings, figures));
+      if (json.is_open()) {
+        write_json_line(json, run_record(config, settings, figures, model.facts));
+      }
       runs.push_back(figures);
       progress.update(i + 1);
     }
@@ -347,7 +496,9 @@ int run_benchmark(const BenchConfig& config, std::ostream& out, std::ostream& er
   out << "abt-bench " << abt_version() << " (" << build_type() << " build)\n\n";
   if (config.per_run) out << render_runs(runs, config.clock, changes.has_value()) << '\n';
   ReportHeader header;
-  header.problem = problem_label(config);
+  header.problem =
+      problem_label(config) + (model.details.empty() ? "" : " (" + model.details + ")");
+  header.file = config.file_path;
   header.settings = describe_settings(settings);
   header.budget = describe_budget(config, settings);
   header.seed = config.seed;

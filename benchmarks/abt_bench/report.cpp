@@ -295,6 +295,7 @@ std::string render_summary(const ReportHeader& header, const BenchSummary& s) {
 
   Table t({{""}, {""}});
   t.add_row({"problem", header.problem});
+  if (!header.file.empty()) t.add_row({"file", header.file});
   t.add_row({"settings", header.settings});
   t.add_row({"budget", header.budget});
   if (!header.changes.empty()) t.add_row({"model changes", header.changes});
@@ -366,7 +367,7 @@ std::string render_runs(std::span<const RunFigures> runs, Clock clock, bool with
 }
 
 nlohmann::json run_record(const BenchConfig& config, const Settings& settings,
-                          const RunFigures& f) {
+                          const RunFigures& f, const nlohmann::json& model) {
   using nlohmann::json;
   const SolverOptions& o = settings.solver;
   json options = {
@@ -427,6 +428,8 @@ nlohmann::json run_record(const BenchConfig& config, const Settings& settings,
       {"time", utc_now()},
       {"problem", config.problem},
       {"size", config.size ? json::array({config.size->n, config.size->k}) : json(nullptr)},
+      {"file", config.file_path.empty() ? json(nullptr) : json(config.file_path)},
+      {"model", model},
       {"run", f.run},
       {"seed", f.seed},
       {"options", std::move(options)},

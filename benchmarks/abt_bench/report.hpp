@@ -82,6 +82,7 @@ struct BenchSummary {
 /// The lines of the printed report that describe the setup.
 struct ReportHeader {
   std::string problem;   ///< e.g. "rocksample(7,8)"
+  std::string file;      ///< the model file as given (--file), or empty
   std::string settings;  ///< e.g. "exploration 5, max depth 90 from the current belief, ..."
   std::string budget;    ///< e.g. "100 ms of CPU time per step (std::clock)"
   std::uint64_t seed = 0;
@@ -145,8 +146,12 @@ struct ChangeStepSummary {
 /// The JSON record of one run: version, build, seed, every option and setting,
 /// and the run's figures. With --changes, the options also name the change
 /// file and the handling, and the result lists the run's change records.
+/// "file" is the model file's path (null without --file) and "model" is
+/// `model`: what the problem tells of its model (the file row: its sizes,
+/// discount and reward range), null when it tells nothing.
 [[nodiscard]] nlohmann::json run_record(const BenchConfig& config, const Settings& settings,
-                                        const RunFigures& figures);
+                                        const RunFigures& figures,
+                                        const nlohmann::json& model = nullptr);
 
 /// Opens `path` for appending (created when missing); throws UsageError naming
 /// the file and the reason when it cannot be written.

@@ -7,10 +7,12 @@ abt_add_gtest(NAME abt_bench_tests
     test_stats.cpp
   LIBS abt_bench_problems)
 # test_changes.cpp writes its scratch files here and reads the shipped change
-# files from the source tree.
+# files from the source tree; test_problems.cpp reads the problem files of
+# tests/data/pomdp.
 target_compile_definitions(abt_bench_tests PRIVATE
   "ABT_BENCH_TEST_DIR=\"${CMAKE_CURRENT_BINARY_DIR}\""
-  "ABT_BENCH_CHANGES_DIR=\"${PROJECT_SOURCE_DIR}/benchmarks/changes\"")
+  "ABT_BENCH_CHANGES_DIR=\"${PROJECT_SOURCE_DIR}/benchmarks/changes\""
+  "ABT_BENCH_POMDP_DATA_DIR=\"${PROJECT_SOURCE_DIR}/tests/data/pomdp\"")
 
 # abt_bench_cli_test(<name> [FAIL] ARGS <arg>... [STDOUT <text>...] [STDERR <text>])
 # Runs abt-bench with the arguments and checks its exit status (zero, or
@@ -66,6 +68,48 @@ abt_bench_cli_test(unwritable_json FAIL
   STDERR "--json '/nonexistent-abt-dir/out.json' cannot be opened")
 abt_bench_cli_test(bad_leaf FAIL ARGS --problem tiger --episodes 10 --leaf best
   STDERR "--leaf 'best' is not one of")
+
+# ---- --problem file --file PATH (when abt::pomdp_file is built) ------------------
+
+set(pomdp_data "${PROJECT_SOURCE_DIR}/tests/data/pomdp")
+if(TARGET abt::pomdp_file)
+  abt_bench_cli_test(file_pomdp
+    ARGS --problem file --file ${pomdp_data}/pomdp/tiger.95.POMDP --runs 2 --episodes 200
+    STDOUT "file tiger.95.POMDP (|S| 2, |A| 3, |O| 2, discount 0.95)"
+      "${pomdp_data}/pomdp/tiger.95.POMDP"
+      "exploration 110, max depth 90 from the current belief" "at most 90 steps"
+      "discounted return" "V_MDP(b0) = 200.00")
+  abt_bench_cli_test(file_pomdpx
+    ARGS --problem file --file ${pomdp_data}/pomdpx/Tiger.pomdpx --runs 2 --episodes 200
+      --max-steps 20 --exploration 50
+    STDOUT "file Tiger.pomdpx (|S| 2, |A| 3, |O| 2, discount 0.95)"
+      "exploration 50, max depth 90" "at most 20 steps" "discounted return")
+  # A file read with a warning runs, and says so on stderr.
+  abt_bench_cli_test(file_warning
+    ARGS --problem file --file ${pomdp_data}/pomdp/bridge-repair.POMDP --runs 1 --episodes 50
+      --max-steps 5
+    STDOUT "file bridge-repair.POMDP (|S| 5, |A| 12, |O| 5, discount 1)"
+      "max depth 100 from the initial belief"
+    STDERR "abt-bench: warning: ${pomdp_data}/pomdp/bridge-repair.POMDP:")
+  abt_bench_cli_test(file_malformed FAIL
+    ARGS --problem file --file ${pomdp_data}/edge/ejs4.POMDP --runs 2 --episodes 10
+    STDERR "ejs4.POMDP:3:")
+  abt_bench_cli_test(file_missing FAIL
+    ARGS --problem file --file ${pomdp_data}/no-such-file.pomdp --runs 2 --episodes 10
+    STDERR "no-such-file.pomdp")
+  abt_bench_cli_test(file_list ARGS --list
+    STDOUT "from model" "file: exploration = the span of the file's rewards")
+  abt_bench_cli_test(file_not_given FAIL ARGS --problem file --runs 2 --episodes 10
+    STDERR "--problem file needs --file PATH")
+  abt_bench_cli_test(file_with_changes FAIL
+    ARGS --problem file --file ${pomdp_data}/pomdp/tiger.95.POMDP
+      --changes ${PROJECT_SOURCE_DIR}/benchmarks/changes/tag-mid-wall.json --episodes 10
+    STDERR "file does not support model changes")
+endif()
+# Whatever the build: a problem that reads no file refuses one.
+abt_bench_cli_test(file_with_tiger FAIL
+  ARGS --problem tiger --file ${pomdp_data}/pomdp/tiger.95.POMDP --runs 2 --episodes 10
+  STDERR "given, but tiger reads no file")
 
 # ---- --changes: the shipped change files (benchmarks/changes/) -------------------
 

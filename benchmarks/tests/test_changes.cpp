@@ -286,20 +286,30 @@ TEST(BenchChangeOptions, MisuseIsAUsageError) {
   EXPECT_HAS(out.error, "--changes '' is not a file name");
 }
 
+/// The model of the row `p` at its default size.
+BenchModel load_default(const Problem& p) {
+  ModelRequest request;
+  if (!p.info.sizes.empty()) request.size = p.info.sizes.front();
+  return p.load(request);
+}
+
 TEST(BenchChangeOptions, TheTableSaysWhichProblemsChange) {
   for (const char* name : {"tag", "rocksample"}) {
     const Problem* p = find_problem(name);
     ASSERT_NE(p, nullptr);
     EXPECT_TRUE(p->info.supports_changes) << name;
-    EXPECT_TRUE(p->prepare_with_changes) << name;
+    EXPECT_TRUE(load_default(*p).prepare_with_changes) << name;
   }
   const Problem* tiger = find_problem("tiger");
   ASSERT_NE(tiger, nullptr);
   EXPECT_FALSE(tiger->info.supports_changes);
-  EXPECT_FALSE(tiger->prepare_with_changes);
+  EXPECT_FALSE(load_default(*tiger).prepare_with_changes);
   if (const Problem* sar = find_problem("sar")) {
     EXPECT_TRUE(sar->info.supports_changes);
-    EXPECT_TRUE(sar->prepare_with_changes);
+    EXPECT_TRUE(load_default(*sar).prepare_with_changes);
+  }
+  if (const Problem* file = find_problem("file")) {
+    EXPECT_FALSE(file->info.supports_changes);
   }
 }
 
@@ -314,9 +324,9 @@ EpisodeRunner prepare(const std::string& problem, const ChangeFile& file,
   c.episodes = 100;
   c.max_steps = 12;
   c.min_particles = 300;
-  const Settings s = resolve_settings(c, p->info.defaults);
-  const auto size = p->info.sizes.empty() ? std::optional<Size>{} : p->info.sizes.front();
-  return p->prepare_with_changes(size, s, ChangeRequest{file.entries, how});
+  const BenchModel model = load_default(*p);
+  const Settings s = resolve_settings(c, model.defaults);
+  return model.prepare_with_changes(s, ChangeRequest{file.entries, how});
 }
 
 std::string schedule_error(const std::string& problem, const std::string& text) {

@@ -150,6 +150,83 @@ TEST(BenchOptions, HelpAndListSucceedAndSayWhatTheClockIs) {
   EXPECT_EQ(version.output.rfind("abt-bench ", 0), 0u);
 }
 
+/// The catalogue with a row that reads its model from --file.
+std::vector<ProblemInfo> catalogue_with_reader() {
+  std::vector<ProblemInfo> problems = catalogue();
+  ProblemInfo reader{"reader", "reads a file", {}, ProblemDefaults{}};
+  reader.takes_file = true;
+  reader.model_defaults = "exploration = the rewards' span";
+  problems.push_back(reader);
+  return problems;
+}
+
+ParseOutcome parse_with_reader(std::vector<std::string> args) {
+  const auto problems = catalogue_with_reader();
+  return parse_command_line(args, problems);
+}
+
+std::string reader_error_of(std::vector<std::string> args) {
+  const ParseOutcome out = parse_with_reader(std::move(args));
+  EXPECT_FALSE(out.config.has_value());
+  EXPECT_EQ(out.exit_code, 2);
+  EXPECT_EQ(out.error.find('\n'), std::string::npos) << out.error;
+  return out.error;
+}
+
+TEST(BenchFileOption, FileIsReadAndNamesTheProblem) {
+  ParseOutcome out =
+      parse_with_reader({"--problem", "reader", "--file", "Tiger.pomdp", "--episodes", "5"});
+  ASSERT_TRUE(out.config) << out.error;
+  EXPECT_EQ(out.config->file_path, "Tiger.pomdp");
+  EXPECT_FALSE(out.config->size);
+  EXPECT_EQ(problem_label(*out.config), "reader Tiger.pomdp");
+
+  // The label names the file without its folder; the path is kept as given.
+  out = parse_with_reader(
+      {"--problem", "reader", "--file=data/pomdpx/Tiger.pomdpx.gz", "--episodes", "5"});
+  ASSERT_TRUE(out.config) << out.error;
+  EXPECT_EQ(out.config->file_path, "data/pomdpx/Tiger.pomdpx.gz");
+  EXPECT_EQ(problem_label(*out.config), "reader Tiger.pomdpx.gz");
+
+  // Other problems have no file.
+  out = parse_with_reader({"--problem", "chase", "--episodes", "5"});
+  ASSERT_TRUE(out.config) << out.error;
+  EXPECT_TRUE(out.config->file_path.empty());
+  EXPECT_EQ(problem_label(*out.config), "chase");
+}
+
+TEST(BenchFileOption, MisuseIsNamedInOneLine) {
+  EXPECT_EQ(reader_error_of({"--problem", "reader", "--episodes", "5"}),
+            "--problem reader needs --file PATH: the .pomdp or .pomdpx file to solve");
+  EXPECT_EQ(reader_error_of({"--problem", "reader", "--file", "", "--episodes", "5"}),
+            "--file '' is not a file name");
+  EXPECT_EQ(reader_error_of({"--problem", "chase", "--file", "Tiger.pomdp", "--episodes", "5"}),
+            "--file 'Tiger.pomdp' given, but chase reads no file (--file goes with --problem "
+            "reader)");
+  EXPECT_EQ(reader_error_of({"--problem", "reader", "--file", "a.pomdp", "--size", "7,8",
+                             "--episodes", "5"}),
+            "--size '7,8' given, but reader has no size");
+  // A build without a problem that reads files says so.
+  EXPECT_EQ(error_of({"--problem", "chase", "--file", "Tiger.pomdp", "--episodes", "5"}),
+            "--file 'Tiger.pomdp' given, but chase reads no file (no problem of this build "
+            "does)");
+}
+
+TEST(BenchFileOption, ListAndHelpSayHowTheDefaultsFollowTheModel) {
+  const ParseOutcome list = parse_with_reader({"--list"});
+  EXPECT_EQ(list.exit_code, 0);
+  EXPECT_NE(list.output.find("from model"), std::string::npos) << list.output;
+  EXPECT_NE(list.output.find("\nreader: exploration = the rewards' span\n"), std::string::npos)
+      << list.output;
+  // The other rows keep their numbers.
+  EXPECT_NE(list.output.find("90 from start"), std::string::npos) << list.output;
+
+  const ParseOutcome help = parse_with_reader({"--help"});
+  EXPECT_NE(help.output.find("--file"), std::string::npos) << help.output;
+  EXPECT_NE(help.output.find("reader: exploration = the rewards' span"), std::string::npos)
+      << help.output;
+}
+
 TEST(BenchOptions, SmallParsers) {
   EXPECT_EQ(parse_size("7,8"), (Size{7, 8}));
   EXPECT_EQ(parse_size(" 15 , 15 "), (Size{15, 15}));

@@ -115,6 +115,15 @@ TEST(BenchReport, SummaryPoolsTimesAndCountsEnds) {
   EXPECT_NE(text.find("1 terminal, 1 depleted"), std::string::npos) << text;
   EXPECT_NE(text.find("1.00 MiB"), std::string::npos) << text;
   EXPECT_NE(text.find("V = 1"), std::string::npos) << text;
+  EXPECT_EQ(text.find("file "), std::string::npos) << text;  // only with --file
+
+  header.problem = "file Tiger.pomdp (|S| 2, |A| 3, |O| 2, discount 0.95)";
+  header.file = "data/Tiger.pomdp";
+  const std::string with_file = render_summary(header, s);
+  EXPECT_NE(with_file.find("problem                file Tiger.pomdp (|S| 2"), std::string::npos)
+      << with_file;
+  EXPECT_NE(with_file.find("\nfile                   data/Tiger.pomdp\n"), std::string::npos)
+      << with_file;
 
   const std::string rows = render_runs(runs, Clock::cpu);
   EXPECT_NE(rows.find("depleted"), std::string::npos) << rows;
@@ -164,12 +173,28 @@ TEST(BenchReport, JsonRecordHoldsSeedOptionsVersionAndFigures) {
   EXPECT_NEAR(r.at("episodes_per_second").get<double>(), 600.0 / 0.54, 1e-9);
   EXPECT_EQ(r.at("peak_history_entries"), 900);
   EXPECT_EQ(r.at("max_rss_bytes"), 4096);
+  EXPECT_TRUE(j.at("file").is_null());
+  EXPECT_TRUE(j.at("model").is_null());
 
   std::ostringstream line;
   write_json_line(line, j);
   const std::string text = line.str();
   EXPECT_EQ(text.find('\n'), text.size() - 1);
   EXPECT_EQ(nlohmann::json::parse(text), j);
+}
+
+TEST(BenchReport, JsonRecordNamesTheModelFile) {
+  BenchConfig config;
+  config.problem = "file";
+  config.file_path = "data/Tiger.pomdp";
+  config.episodes = 100;
+  const Settings settings = resolve_settings(config, ProblemDefaults{});
+  const nlohmann::json model = {{"states", 2}, {"discount", 0.95}};
+  const nlohmann::json j = run_record(config, settings, figures_of(episode(), 0, 1), model);
+  EXPECT_EQ(j.at("problem"), "file");
+  EXPECT_EQ(j.at("file"), "data/Tiger.pomdp");
+  EXPECT_TRUE(j.at("size").is_null());
+  EXPECT_EQ(j.at("model"), model);
 }
 
 TEST(BenchReport, JsonFileIsAppendedTo) {
