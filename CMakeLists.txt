@@ -17,6 +17,7 @@ option(ABT_BUILD_EXAMPLES "Build the examples" ${PROJECT_IS_TOP_LEVEL})
 option(ABT_INSTALL "Generate the install rules and the CMake package" ${PROJECT_IS_TOP_LEVEL})
 option(ABT_WARNINGS_AS_ERRORS "Turn warnings into errors in abt's own targets" OFF)
 option(ABT_SANITIZE "Build abt's own targets with AddressSanitizer and UBSan" OFF)
+option(ABT_BUILD_FUZZERS "Build abt-pomdp-fuzz, the .pomdp reader's libFuzzer target (Clang only; scripts/fuzz.sh)" OFF)
 
 # Where the package files go; model components install their export sets here
 # too, so that abtConfig.cmake finds them next to itself.
@@ -99,6 +100,11 @@ endif()
 
 if(ABT_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/CMakeLists.txt")
   add_subdirectory(examples)
+endif()
+
+# The fuzz target copies abt_pomdp_file, so it comes after models/.
+if(ABT_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # Last: tests/ checks targets that the folders above define.

@@ -19,6 +19,9 @@ packages=(
   # abt::pomdp_file (models/pomdp_file): gzipped files, POMDPX
   zlib1g-dev
   libpugixml-dev
+  # the .pomdp reader's fuzz target (scripts/fuzz.sh): clang with libFuzzer
+  clang
+  libclang-rt-dev
   # abt::sar (models/sar) and its tests
   libeigen3-dev
   liboctomap-dev
