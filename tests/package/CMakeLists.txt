@@ -6,7 +6,8 @@
 #   package.add_subdirectory  add_subdirectory() on the source tree
 #
 # The consumers are configured with the same generator, compiler and build type
-# as this tree. Both plan with the solver on a toy problem (common/).
+# as this tree. Both plan with the solver on a toy problem (common/), and use
+# each model component this tree builds (classic, pomdp_file, sar).
 
 set(_abt_pkg_common "${CMAKE_CURRENT_SOURCE_DIR}/common")
 set(_abt_pkg_prefix "${CMAKE_CURRENT_BINARY_DIR}/prefix")
@@ -45,6 +46,10 @@ set(_abt_expect_classic OFF)
 if(TARGET abt::classic)
   set(_abt_expect_classic ON)
 endif()
+set(_abt_expect_pomdp_file OFF)
+if(TARGET abt::pomdp_file)
+  set(_abt_expect_pomdp_file ON)
+endif()
 set(_abt_expect_sar OFF)
 if(TARGET abt::sar)
   set(_abt_expect_sar ON)
@@ -56,6 +61,7 @@ if(ABT_INSTALL)
       "-DBUILD_DIR=${PROJECT_BINARY_DIR}"
       "-DPREFIX=${_abt_pkg_prefix}"
       "-DCONFIG=$<CONFIG>"
+      "-DEXPECT_POMDP_FILE=${_abt_expect_pomdp_file}"
       -P "${CMAKE_CURRENT_SOURCE_DIR}/install_tree.cmake")
   set_tests_properties(package.install PROPERTIES
     FIXTURES_SETUP abt_package_installed
@@ -76,6 +82,7 @@ if(ABT_INSTALL)
         "-DABT_EXPECTED_PREFIX=${_abt_pkg_prefix}"
         "-DABT_EXPECTED_VERSION=${PROJECT_VERSION}"
         "-DABT_EXPECT_CLASSIC=${_abt_expect_classic}"
+        "-DABT_EXPECT_POMDP_FILE=${_abt_expect_pomdp_file}"
         "-DABT_EXPECT_SAR=${_abt_expect_sar}"
       --test-command consumer)
   set_tests_properties(package.find_package PROPERTIES
@@ -96,6 +103,7 @@ add_test(NAME package.add_subdirectory
       ${_abt_pkg_options}
       "-DABT_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
       "-DABT_EXPECT_CLASSIC=${_abt_expect_classic}"
+      "-DABT_EXPECT_POMDP_FILE=${_abt_expect_pomdp_file}"
       "-DABT_EXPECT_SAR=${_abt_expect_sar}"
     --test-command consumer)
 set_tests_properties(package.add_subdirectory PROPERTIES

@@ -1,7 +1,11 @@
-# cmake -DBUILD_DIR=<build tree> -DPREFIX=<prefix> [-DCONFIG=<config>] -P install_tree.cmake
+# cmake -DBUILD_DIR=<build tree> -DPREFIX=<prefix> [-DCONFIG=<config>]
+#       [-DEXPECT_POMDP_FILE=ON] -P install_tree.cmake
 #
 # Installs a build tree into a fresh prefix, so the find_package consumer sees
 # exactly what `cmake --install` puts there and nothing left from an earlier run.
+# EXPECT_POMDP_FILE also requires abt::pomdp_file's package files, its
+# dependency files included: without them a consumer would find the component
+# but fail to link zlib and pugixml.
 
 foreach(var IN ITEMS BUILD_DIR PREFIX)
   if(NOT DEFINED ${var} OR "${${var}}" STREQUAL "")
@@ -20,7 +24,12 @@ if(NOT result EQUAL 0)
   message(FATAL_ERROR "cmake --install failed (${result})")
 endif()
 
-foreach(file IN ITEMS abtConfig.cmake abtConfigVersion.cmake abtCoreTargets.cmake)
+set(expected_files abtConfig.cmake abtConfigVersion.cmake abtCoreTargets.cmake)
+if(EXPECT_POMDP_FILE)
+  list(APPEND expected_files
+    abtPomdpFileTargets.cmake abtPomdpFileDependencies.cmake abtPomdpFileFindDependencies.cmake)
+endif()
+foreach(file IN LISTS expected_files)
   file(GLOB_RECURSE found "${PREFIX}/*/${file}")
   if(NOT found)
     message(FATAL_ERROR "the install has no ${file}")
