@@ -11,15 +11,14 @@
 #include <unistd.h>
 
 #include "abt/pomdp_file/read.hpp"
+#include "pomdp_file/corpus.hpp"
 
 namespace abt::pomdp_file {
 namespace {
 
 using ::testing::HasSubstr;
 
-std::string data(const std::string& relative) {
-  return std::string(ABT_POMDP_DATA_DIR) + "/" + relative;
-}
+const auto data = test::data_path;
 
 /// A file in the test's temporary folder with `bytes` in it.
 std::string temporary_file(const std::string& name, const std::string& bytes) {

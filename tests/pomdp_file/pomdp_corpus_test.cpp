@@ -19,15 +19,14 @@
 
 #include "abt/pomdp_file/read.hpp"
 #include "abt/pomdp_file/tabular_model.hpp"
+#include "pomdp_file/corpus.hpp"
 
 namespace abt::pomdp_file {
 namespace {
 
 using ::testing::HasSubstr;
 
-std::string data_path(const std::string& relative) {
-  return std::string(ABT_POMDP_DATA_DIR) + "/" + relative;
-}
+using test::data_path;
 
 /// A file that loads.
 struct LegalFile {

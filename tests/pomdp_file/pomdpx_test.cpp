@@ -21,6 +21,7 @@
 
 #include "abt/pomdp_file/read.hpp"
 #include "abt/pomdp_file/tabular_model.hpp"
+#include "pomdp_file/corpus.hpp"
 
 namespace abt::pomdp_file {
 namespace {
@@ -32,9 +33,7 @@ using ::testing::IsEmpty;
 
 constexpr std::string_view kSource = "snippet.pomdpx";
 
-std::string data(std::string_view name) {
-  return std::string(ABT_POMDP_DATA_DIR) + "/" + std::string(name);
-}
+const auto data = test::data_path;
 
 LoadedModel load(std::string_view text, const ReadOptions& options = {}) {
   return parse_pomdpx(text, kSource, options);

@@ -12,6 +12,7 @@
 
 #include "abt/pomdp_file/read.hpp"
 #include "abt/pomdp_file/write.hpp"
+#include "pomdp_file/corpus.hpp"
 
 namespace abt::pomdp_file {
 namespace {
@@ -26,8 +27,7 @@ std::vector<std::string> corpus_files() {
                                             "edge/ejs6.POMDP"};
   std::vector<std::string> files;
   for (const char* folder : {"pomdp", "pomdpx", "edge"}) {
-    for (const auto& entry :
-         std::filesystem::directory_iterator(std::string(ABT_POMDP_DATA_DIR) + "/" + folder)) {
+    for (const auto& entry : std::filesystem::directory_iterator(test::data_path(folder))) {
       const std::string file = std::string(folder) + "/" + entry.path().filename().string();
       if (std::find(illegal.begin(), illegal.end(), file) == illegal.end()) files.push_back(file);
     }
@@ -39,7 +39,7 @@ std::vector<std::string> corpus_files() {
 class RoundTrip : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(RoundTrip, WritingAndReadingGivesTheSameModel) {
-  const std::string path = std::string(ABT_POMDP_DATA_DIR) + "/" + GetParam();
+  const std::string path = test::data_path(GetParam());
   const LoadedModel loaded = read_model_file(path);
   const std::string text = to_pomdp_text(loaded.model);
   const LoadedModel again = parse_pomdp(text, GetParam() + " (written)");

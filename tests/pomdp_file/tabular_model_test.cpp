@@ -14,6 +14,7 @@
 #include "abt/pomdp_file/read.hpp"
 #include "abt/pomdp_file/tabular_model.hpp"
 #include "abt/solver.hpp"
+#include "pomdp_file/corpus.hpp"
 #include "support/conformance.hpp"
 
 namespace abt::pomdp_file {
@@ -264,8 +265,7 @@ TEST(TabularModel, RejectsBadDefinitionsNamingTheRow) {
 TEST(TabularModel, TheSolverListensFirstInTigerFromTheFile) {
   // At the uniform start belief of tiger.95.POMDP listening is optimal (an
   // open pays 0.5 (10 - 100) = -45 in expectation).
-  const TabularModel m =
-      read_model_file(std::string(ABT_POMDP_DATA_DIR) + "/pomdp/tiger.95.POMDP").model;
+  const TabularModel m = read_model_file(test::data_path("pomdp/tiger.95.POMDP")).model;
   SolverOptions options;
   options.seed = 11;
   options.exploration = 100.0;
@@ -284,7 +284,7 @@ TEST(TabularModel, TheSolverListensFirstInTigerFromTheFile) {
 namespace abt::test {
 
 inline abt::pomdp_file::TabularModel load(const std::string& relative) {
-  return abt::pomdp_file::read_model_file(std::string(ABT_POMDP_DATA_DIR) + "/" + relative).model;
+  return abt::pomdp_file::read_model_file(abt::pomdp_file::test::data_path(relative)).model;
 }
 
 struct TigerFileTraits {

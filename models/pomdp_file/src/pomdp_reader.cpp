@@ -722,6 +722,36 @@ class Parser {
     written[r] = at;
   }
 
+  /// `T: a : s : s' p` or `O: a : s' : o p`: entry `second` (every entry,
+  /// for '*') of the rows of (a, first), '*' standing for all of them.
+  void write_entries(std::vector<Row>& rows, std::vector<Location>& written, std::size_t width,
+                     std::optional<std::uint32_t> a, std::optional<std::uint32_t> first,
+                     std::optional<std::uint32_t> second, double p, Location at) {
+    const std::size_t S = states_.size();
+    const std::size_t na = a ? 1 : actions_.size();
+    const std::size_t nf = first ? 1 : S;
+    if (!second && p != 0.0) reserve_dense(width, na * nf, at);
+    for_each(a, actions_.size(), [&](std::uint32_t ai) {
+      for_each(first, S, [&](std::uint32_t fi) {
+        const std::size_t r = row_of(ai, fi);
+        const std::size_t before = rows[r].size();
+        set_entries(rows[r], second, width, p);
+        add_entries(rows[r].size(), before, at);
+        written[r] = at;
+      });
+    });
+  }
+
+  /// `row` as the rows of (a, first), '*' standing for all of them.
+  void write_rows(std::vector<Row>& rows, std::vector<Location>& written,
+                  std::optional<std::uint32_t> a, std::optional<std::uint32_t> first,
+                  const Row& row, Location at) {
+    for_each(a, actions_.size(), [&](std::uint32_t ai) {
+      for_each(first, states_.size(),
+               [&](std::uint32_t fi) { assign_row(rows, written, row_of(ai, fi), row, at); });
+    });
+  }
+
   void add_entries(std::size_t added, std::size_t removed, Location at) {
     entries_ = entries_ + added - removed;
     if (entries_ > options_.limits.max_entries) {
@@ -813,64 +843,40 @@ class Parser {
     const std::size_t S = states_.size();
     expect_colon("T");
     const auto a = reference(actions_, "T:");
-    const std::size_t na = a ? 1 : actions_.size();
     if (lexer_.peek().kind == Kind::colon) {
       lexer_.take();
       const auto s = reference(states_, "T: a :");
-      const std::size_t ns = s ? 1 : S;
       if (lexer_.peek().kind == Kind::colon) {
         lexer_.take();
         const auto next = reference(states_, "T: a : s :");
         const double p = probability(lexer_.take());
-        if (!next && p != 0.0) reserve_dense(S, na * ns, at);
-        for_each(a, actions_.size(), [&](std::uint32_t ai) {
-          for_each(s, S, [&](std::uint32_t si) {
-            const std::size_t r = row_of(ai, si);
-            const std::size_t before = transitions_[r].size();
-            set_entries(transitions_[r], next, S, p);
-            add_entries(transitions_[r].size(), before, at);
-            t_written_[r] = at;
-          });
-        });
+        write_entries(transitions_, t_written_, S, a, s, next, p, at);
         return;
       }
-      Row row = row_values("T: a : s", S, at, /*allow_reset=*/true);
-      for_each(a, actions_.size(), [&](std::uint32_t ai) {
-        for_each(s, S, [&](std::uint32_t si) {
-          assign_row(transitions_, t_written_, row_of(ai, si), row, at);
-        });
-      });
+      const Row row = row_values("T: a : s", S, at, /*allow_reset=*/true);
+      write_rows(transitions_, t_written_, a, s, row, at);
       return;
     }
     // The whole matrix of a (or of every action).
     const Token& form = lexer_.peek();
     if (form.kind == Kind::keyword && form.text == "identity") {
       lexer_.take();
-      for_each(a, actions_.size(), [&](std::uint32_t ai) {
-        for (std::uint32_t si = 0; si < S; ++si) {
-          assign_row(transitions_, t_written_, row_of(ai, si), Row{{si, 1.0}}, at);
-        }
-      });
+      for (std::uint32_t si = 0; si < S; ++si) {
+        write_rows(transitions_, t_written_, a, si, Row{{si, 1.0}}, at);
+      }
       return;
     }
     if (form.kind == Kind::keyword && form.text == "uniform") {
       lexer_.take();
-      reserve_dense(S, na * S, at);
-      const Row row = uniform_row(S);
-      for_each(a, actions_.size(), [&](std::uint32_t ai) {
-        for (std::uint32_t si = 0; si < S; ++si) {
-          assign_row(transitions_, t_written_, row_of(ai, si), row, at);
-        }
-      });
+      reserve_dense(S, (a ? 1 : actions_.size()) * S, at);
+      write_rows(transitions_, t_written_, a, std::nullopt, uniform_row(S), at);
       return;
     }
     if (form.kind == Kind::keyword && form.text == "reset") {
       fail(form, "reset is only allowed for a row (T: a : s reset), not for a whole matrix");
     }
-    matrix(S, S, "the matrix of T: a", at, [&](std::uint32_t si, const Row& row) {
-      for_each(a, actions_.size(), [&](std::uint32_t ai) {
-        assign_row(transitions_, t_written_, row_of(ai, si), row, at);
-      });
+    matrix(S, S, "the matrix of T: a", [&](std::uint32_t si, const Row& row) {
+      write_rows(transitions_, t_written_, a, si, row, at);
     });
   }
 
@@ -904,7 +910,7 @@ class Parser {
 
   /// `rows` x `width` probabilities, handing each row to `f` when complete.
   template <class F>
-  void matrix(std::size_t rows, std::size_t width, std::string_view what, Location, F&& f) {
+  void matrix(std::size_t rows, std::size_t width, std::string_view what, F&& f) {
     Row row;
     std::uint32_t r = 0;
     probabilities(rows * width, what, [&](std::size_t i, double p) {
@@ -927,45 +933,25 @@ class Parser {
     const std::size_t O = observations_.size();
     expect_colon("O");
     const auto a = reference(actions_, "O:");
-    const std::size_t na = a ? 1 : actions_.size();
     if (lexer_.peek().kind == Kind::colon) {
       lexer_.take();
       const auto next = reference(states_, "O: a :");
-      const std::size_t nn = next ? 1 : S;
       if (lexer_.peek().kind == Kind::colon) {
         lexer_.take();
         const auto o = reference(observations_, "O: a : s' :");
         const double p = probability(lexer_.take());
-        if (!o && p != 0.0) reserve_dense(O, na * nn, at);
-        for_each(a, actions_.size(), [&](std::uint32_t ai) {
-          for_each(next, S, [&](std::uint32_t ni) {
-            const std::size_t r = row_of(ai, ni);
-            const std::size_t before = observation_rows_[r].size();
-            set_entries(observation_rows_[r], o, O, p);
-            add_entries(observation_rows_[r].size(), before, at);
-            o_written_[r] = at;
-          });
-        });
+        write_entries(observation_rows_, o_written_, O, a, next, o, p, at);
         return;
       }
-      Row row = row_values("O: a : s'", O, at, /*allow_reset=*/false);
-      for_each(a, actions_.size(), [&](std::uint32_t ai) {
-        for_each(next, S, [&](std::uint32_t ni) {
-          assign_row(observation_rows_, o_written_, row_of(ai, ni), row, at);
-        });
-      });
+      const Row row = row_values("O: a : s'", O, at, /*allow_reset=*/false);
+      write_rows(observation_rows_, o_written_, a, next, row, at);
       return;
     }
     const Token& form = lexer_.peek();
     if (form.kind == Kind::keyword && form.text == "uniform") {
       lexer_.take();
-      reserve_dense(O, na * S, at);
-      const Row row = uniform_row(O);
-      for_each(a, actions_.size(), [&](std::uint32_t ai) {
-        for (std::uint32_t ni = 0; ni < S; ++ni) {
-          assign_row(observation_rows_, o_written_, row_of(ai, ni), row, at);
-        }
-      });
+      reserve_dense(O, (a ? 1 : actions_.size()) * S, at);
+      write_rows(observation_rows_, o_written_, a, std::nullopt, uniform_row(O), at);
       return;
     }
     if (form.kind == Kind::keyword && form.text == "identity") {
@@ -974,10 +960,8 @@ class Parser {
     if (form.kind == Kind::keyword && form.text == "reset") {
       fail(form, "reset is only allowed in a T: row, not for O");
     }
-    matrix(S, O, "the matrix of O: a", at, [&](std::uint32_t ni, const Row& row) {
-      for_each(a, actions_.size(), [&](std::uint32_t ai) {
-        assign_row(observation_rows_, o_written_, row_of(ai, ni), row, at);
-      });
+    matrix(S, O, "the matrix of O: a", [&](std::uint32_t ni, const Row& row) {
+      write_rows(observation_rows_, o_written_, a, ni, row, at);
     });
   }
 
