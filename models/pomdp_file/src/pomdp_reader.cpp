@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "abt/pomdp_file/read.hpp"
+#include "pomdp_syntax.hpp"
 
 namespace abt::pomdp_file {
 
@@ -33,12 +34,8 @@ struct Token {
   std::size_t column = 1;
 };
 
-constexpr std::string_view kReserved[] = {
-    "discount", "values",   "states", "actions", "observations", "T",       "O",       "R",
-    "uniform",  "identity", "reward", "cost",    "start",        "include", "exclude", "reset"};
-
-bool is_letter(char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z'); }
-bool is_digit(char c) { return c >= '0' && c <= '9'; }
+using syntax::is_digit;
+using syntax::is_letter;
 
 std::string quote_char(char c) {
   const auto u = static_cast<unsigned char>(c);
@@ -92,13 +89,9 @@ class Lexer {
     const std::size_t begin = pos_;
     const char c = text_[pos_];
     if (is_letter(c)) {
-      while (pos_ < text_.size() && (is_letter(text_[pos_]) || is_digit(text_[pos_]) ||
-                                     text_[pos_] == '_' || text_[pos_] == '-')) {
-        ++pos_;
-      }
+      while (pos_ < text_.size() && syntax::is_name_char(text_[pos_])) ++pos_;
       t.text = text_.substr(begin, pos_ - begin);
-      t.kind =
-          std::ranges::find(kReserved, t.text) != std::end(kReserved) ? Kind::keyword : Kind::name;
+      t.kind = syntax::is_reserved(t.text) ? Kind::keyword : Kind::name;
       return t;
     }
     if (is_digit(c)) {
@@ -689,15 +682,9 @@ class Parser {
     double sum = 0.0;
     for (const double p : values) sum += p;
     if (!(std::abs(sum - 1.0) <= kTolerance)) {
-      fail(word, "the start belief sums to " + format(sum) + ", not 1 (within 1e-5)");
+      fail(word, "the start belief sums to " + syntax::shortest(sum) + ", not 1 (within 1e-5)");
     }
     start_ = std::move(values);
-  }
-
-  static std::string format(double x) {
-    char buffer[32];
-    const auto [end, error] = std::to_chars(buffer, buffer + sizeof buffer, x);
-    return error == std::errc() ? std::string(buffer, end) : std::to_string(x);
   }
 
   // ---- T, O and R ---------------------------------------------------------------------
@@ -966,7 +953,7 @@ class Parser {
   }
 
   void parse_reward() {
-    const Token word = lexer_.take();
+    lexer_.take();  // R
     const std::size_t S = states_.size();
     const std::size_t O = observations_.size();
     constexpr std::uint32_t any = RewardRule::kAny;
@@ -1004,7 +991,6 @@ class Parser {
     }
     lexer_.take();
     rule.obs = reference(observations_, "R: a : s : s' :").value_or(any);
-    (void)word;
     push_values(rule, 1, "R: a : s : s' : o");
   }
 
@@ -1039,7 +1025,7 @@ class Parser {
                              " spec gives this row (every state needs a full row for every "
                              "action)");
       }
-      fail(written[r], row_name(table, r) + " sums to " + format(sum) +
+      fail(written[r], row_name(table, r) + " sums to " + syntax::shortest(sum) +
                            ", not 1 (within 1e-5); this is the last spec that wrote to it");
     }
   }
@@ -1075,16 +1061,16 @@ class Parser {
     check_outcomes();
 
     TabularDefinition definition;
-    definition.state_names = states_.names;
-    definition.action_names = actions_.names;
-    definition.observation_names = observations_.names;
+    const std::size_t O = observations_.size();  // before the names move out
+    definition.state_names = std::move(states_.names);
+    definition.action_names = std::move(actions_.names);
+    definition.observation_names = std::move(observations_.names);
     definition.discount = discount_;
     definition.start = start_;
     definition.transitions = std::move(transitions_);
     definition.observations = std::move(observation_rows_);
-    const auto rules =
-        std::make_shared<const RewardRules>(std::move(reward_rules_), std::move(reward_pool_), S,
-                                            observations_.size(), costs_ ? -1.0 : 1.0);
+    const auto rules = std::make_shared<const RewardRules>(
+        std::move(reward_rules_), std::move(reward_pool_), S, O, costs_ ? -1.0 : 1.0);
     definition.reward = [rules](std::uint32_t a, std::uint32_t s, std::uint32_t next,
                                 std::uint32_t o) { return (*rules)(a, s, next, o); };
 
@@ -1103,9 +1089,9 @@ class Parser {
     if (model->start_renormalised()) {
       double sum = 0.0;
       for (const double p : start_) sum += p;
-      warnings.push_back(
-          {source_, start_location_.line, start_location_.column,
-           "the start belief sums to " + format(sum) + " (within 1e-5 of 1): renormalised"});
+      warnings.push_back({source_, start_location_.line, start_location_.column,
+                          "the start belief sums to " + syntax::shortest(sum) +
+                              " (within 1e-5 of 1): renormalised"});
     }
     const std::size_t rows = model->renormalised_rows() - (model->start_renormalised() ? 1 : 0);
     if (rows > 0) {

@@ -2,46 +2,27 @@
 // reader gives back an equal model: shortest round-trip numbers, every
 // stored T and O entry, and R where it is kept.
 #include <algorithm>
-#include <charconv>
 #include <ostream>
 #include <span>
 #include <sstream>
 #include <string>
 #include <string_view>
-#include <system_error>
-#include <unordered_set>
 #include <vector>
 
 #include "abt/pomdp_file/write.hpp"
+#include "pomdp_syntax.hpp"
 
 namespace abt::pomdp_file {
 
 namespace {
 
-constexpr std::string_view kReserved[] = {
-    "discount", "values",   "states", "actions", "observations", "T",       "O",       "R",
-    "uniform",  "identity", "reward", "cost",    "start",        "include", "exclude", "reset"};
-
-bool is_identifier(std::string_view name) {
-  auto letter = [](char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z'); };
-  if (name.empty() || !letter(name.front())) return false;
-  const bool body = std::all_of(name.begin(), name.end(), [&](char c) {
-    return letter(c) || (c >= '0' && c <= '9') || c == '_' || c == '-';
-  });
-  return body && std::find(std::begin(kReserved), std::end(kReserved), name) == std::end(kReserved);
-}
-
 /// Whether a kind of element can be written by name (else by index).
 bool writable_names(std::span<const std::string> names) {
   return std::all_of(names.begin(), names.end(),
-                     [](const std::string& n) { return is_identifier(n); });
+                     [](const std::string& n) { return syntax::is_identifier(n); });
 }
 
-std::string number(double x) {
-  char buffer[32];
-  const auto [end, error] = std::to_chars(buffer, buffer + sizeof buffer, x);
-  return error == std::errc() ? std::string(buffer, end) : std::string("nan");
-}
+using syntax::shortest;
 
 class Writer {
  public:
@@ -56,13 +37,13 @@ class Writer {
     out_ << "# Written by abt::pomdp_file::write_pomdp: " << model_.state_count() << " states, "
          << model_.action_count() << " actions, " << model_.observation_count()
          << " observations.\n";
-    out_ << "discount: " << number(model_.discount()) << '\n';
+    out_ << "discount: " << shortest(model_.discount()) << '\n';
     out_ << "values: reward\n";
     declare("states", model_.state_names(), state_names_);
     declare("actions", model_.action_names(), action_names_);
     declare("observations", model_.observation_names(), observation_names_);
     out_ << "start:";
-    for (const double p : model_.start_belief()) out_ << ' ' << number(p);
+    for (const double p : model_.start_belief()) out_ << ' ' << shortest(p);
     out_ << "\n\n";
 
     const auto S = static_cast<std::uint32_t>(model_.state_count());
@@ -71,7 +52,7 @@ class Writer {
       for (std::uint32_t s = 0; s < S; ++s) {
         for (const Outcome& e : model_.transition_row(State{s}, Action{a})) {
           out_ << "T: " << action(a) << " : " << state(s) << " : " << state(e.index) << ' '
-               << number(e.probability) << '\n';
+               << shortest(e.probability) << '\n';
         }
       }
     }
@@ -80,7 +61,7 @@ class Writer {
       for (std::uint32_t s = 0; s < S; ++s) {
         for (const Outcome& e : model_.observation_row(Action{a}, State{s})) {
           out_ << "O: " << action(a) << " : " << state(s) << " : " << observation(e.index) << ' '
-               << number(e.probability) << '\n';
+               << shortest(e.probability) << '\n';
         }
       }
     }
@@ -105,7 +86,7 @@ class Writer {
     if (!model_.reward_depends_on_outcome(s, a)) {
       const double r = model_.expected_reward(s, a);
       if (r != 0.0) {
-        out_ << "R: " << action(a.index) << " : " << state(s.index) << " : * : * " << number(r)
+        out_ << "R: " << action(a.index) << " : " << state(s.index) << " : * : * " << shortest(r)
              << '\n';
       }
       return;
@@ -120,7 +101,7 @@ class Writer {
     }
     const double common = most_frequent(values);
     if (common != 0.0) {
-      out_ << "R: " << action(a.index) << " : " << state(s.index) << " : * : * " << number(common)
+      out_ << "R: " << action(a.index) << " : " << state(s.index) << " : * : * " << shortest(common)
            << '\n';
     }
     for (const Outcome& t : model_.transition_row(s, a)) {
@@ -128,7 +109,7 @@ class Writer {
         const double r = model_.reward(s, a, State{t.index}, Observation{o.index});
         if (r == common) continue;
         out_ << "R: " << action(a.index) << " : " << state(s.index) << " : " << state(t.index)
-             << " : " << observation(o.index) << ' ' << number(r) << '\n';
+             << " : " << observation(o.index) << ' ' << shortest(r) << '\n';
       }
     }
   }
