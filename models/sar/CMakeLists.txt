@@ -32,7 +32,10 @@ add_library(abt_sar STATIC
   src/occupancy.cpp
   src/qgc_plan.cpp
   src/report.cpp
+  src/onboard.cpp
+  src/onboard_config.cpp
   src/scenario.cpp
+  src/sim_vehicle.cpp
   src/victim_search.cpp
   src/world.cpp
   src/yaml_field.cpp

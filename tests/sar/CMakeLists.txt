@@ -21,6 +21,7 @@ abt_add_gtest(NAME abt_sar_tests
     mission_test.cpp
     evaluation_test.cpp
     report_test.cpp
+    onboard_test.cpp
   LIBS abt::sar)
 target_compile_definitions(abt_sar_tests PRIVATE
   ABT_SAR_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"

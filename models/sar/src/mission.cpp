@@ -6,7 +6,6 @@
 #include <cmath>
 #include <limits>
 #include <memory>
-#include <numbers>
 #include <string>
 #include <utility>
 
@@ -15,7 +14,9 @@
 #include "abt/sar/detail/format.hpp"
 #include "abt/sar/footprint_map.hpp"
 #include "abt/sar/lawnmower.hpp"
+#include "abt/sar/sim_vehicle.hpp"
 #include "abt/solver.hpp"
+#include "frame_intake.hpp"
 
 namespace abt::sar {
 
@@ -62,18 +63,15 @@ class Flight {
          std::optional<Eigen::Vector2d> victim, std::string site, std::uint64_t seed)
       : scenario_(scenario),
         settings_(settings),
-        world_(scenario.world, scenario.occupancy, victim, derive_seed(seed, 1)),
-        detector_(settings.detector, scenario.camera),
-        autopilot_(autopilot_settings(scenario, settings), scenario.start),
+        vehicle_(scenario, settings.detector, settings.autopilot, victim, seed,
+                 settings.control_period),
         server_(scenario.camera, scenario.settings.yaw, scenario.settings.zeta_min),
         seen_(std::make_shared<FootprintMap>(scenario.area, scenario.footprint_cell)) {
     record_.mode = settings.mode;
     record_.site = std::move(site);
     record_.seed = seed;
     record_.victim = victim;
-    record_.mean_wind = world_.mean_wind_speed();
-    frame_period_ = 1.0 / settings.detector.frame_rate;
-    next_frame_ = frame_period_;
+    record_.mean_wind = vehicle_.world().mean_wind_speed();
     sample_path(false);
   }
 
@@ -94,15 +92,8 @@ class Flight {
   }
 
  private:
-  static AutopilotSettings autopilot_settings(const Scenario& scenario,
-                                              const MissionSettings& settings) {
-    AutopilotSettings a = settings.autopilot;
-    a.speed = scenario.survey.speed;
-    return a;
-  }
-
-  [[nodiscard]] double time() const { return world_.time(); }
-  [[nodiscard]] Eigen::Vector3d reported() const { return world_.reported(autopilot_.position()); }
+  [[nodiscard]] double time() const { return vehicle_.time(); }
+  [[nodiscard]] Eigen::Vector3d reported() const { return vehicle_.reported(); }
   [[nodiscard]] bool crashed() const { return record_.crashed; }
 
   /// Advances the simulation by `duration` seconds: wind, UAV, frames.
@@ -115,51 +106,30 @@ class Flight {
   }
 
   void tick(double dt, bool planning) {
-    // Offboard, the autopilot holds the setpoint in its own (GNSS) estimate
-    // of the position, so the true position is off by the GNSS error.
-    if (planning) autopilot_.hold(commanded_ - world_.gnss_error());
-    world_.advance(dt);
-    autopilot_.advance(dt, world_.disturbance());
-    if (world_.collides(autopilot_.position(), scenario_.settings.uav_radius)) {
+    if (planning) vehicle_.send(commanded_);
+    vehicle_.advance(dt);
+    if (vehicle_.crashed()) {
       record_.crashed = true;
       record_.end_reason = "crashed";
     }
-    while (next_frame_ <= time() + 1e-9) {
-      take_frame();
-      next_frame_ += frame_period_;
-    }
+    for (const Frame& frame : vehicle_.take_frames()) process_frame(frame);
     if (time() >= next_path_ - 1e-9) sample_path(planning);
   }
 
-  void take_frame() {
-    CameraPose truth;
-    truth.position = autopilot_.position();
-    truth.yaw = scenario_.settings.yaw;
-    // The shake's direction turns at random from frame to frame.
-    const double angle = uniform_real(world_.rng(), 0.0, 2.0 * std::numbers::pi);
-    truth.shake_pitch = world_.shake() * std::cos(angle);
-    truth.shake_roll = world_.shake() * std::sin(angle);
-    const Frame frame = detector_.frame(truth, world_);
-    const Eigen::Vector3d at = reported();
-    const std::size_t before = server_.detections().size();
-    server_.add(frame, at);
+  void process_frame(const Frame& frame) {
+    const std::size_t first =
+        detail::take_in_frame(frame, reported(), scenario_.camera, scenario_.settings.yaw, server_,
+                              *seen_, not_yet_planned_);
     if (settings_.keep_trace || settings_.mode == FlightMode::mission) {
       const auto& all = server_.detections();
-      record_.detections.insert(record_.detections.end(), all.begin() + static_cast<long>(before),
+      record_.detections.insert(record_.detections.end(), all.begin() + static_cast<long>(first),
                                 all.end());
     }
     ++record_.frames;
-    if (at.z() > 0.0) {
-      const Footprint footprint = project_footprint(scenario_.camera, at, truth.yaw);
-      const std::size_t seen_before = seen_->seen_cells();
-      seen_->mark_seen(footprint);
-      // Only a frame that saw new ground changes the planner's model.
-      if (seen_->seen_cells() > seen_before) not_yet_planned_.push_back(GroundSeen{footprint});
-    }
   }
 
   void sample_path(bool planning) {
-    if (settings_.keep_trace) record_.path.push_back({time(), autopilot_.position(), planning});
+    if (settings_.keep_trace) record_.path.push_back({time(), vehicle_.position(), planning});
     next_path_ = time() + kPathPeriod;
   }
 
@@ -171,10 +141,10 @@ class Flight {
     const std::vector<Eigen::Vector3d> waypoints = settings_.survey_waypoints.empty()
                                                        ? survey_lawnmower(scenario_)
                                                        : settings_.survey_waypoints;
-    autopilot_.follow(waypoints);
+    vehicle_.follow(waypoints);
     // A cap on the survey: far more than any plausible flight.
     const double cap = 10.0 * path_length(waypoints) / scenario_.survey.speed + 600.0;
-    while (!autopilot_.finished() && !crashed() && time() < cap) {
+    while (!vehicle_.autopilot().finished() && !crashed() && time() < cap) {
       server_.clear();
       tick(settings_.control_period, false);
       if (!inspect) continue;
@@ -183,14 +153,14 @@ class Flight {
       // it left.
       for (const DetectionRecord& d : server_.detections()) {
         if (near_inspected(d.ground)) continue;
-        const std::size_t resume = autopilot_.next_waypoint();
+        const std::size_t resume = vehicle_.autopilot().next_waypoint();
         inspect_detection(d.ground);
-        if (!crashed()) autopilot_.follow(waypoints, std::min(resume, waypoints.size() - 1));
+        if (!crashed()) vehicle_.follow(waypoints, std::min(resume, waypoints.size() - 1));
         break;
       }
     }
     if (!crashed()) {
-      record_.end_reason = autopilot_.finished() ? "survey complete" : "survey time cap";
+      record_.end_reason = vehicle_.autopilot().finished() ? "survey complete" : "survey time cap";
     }
     if (settings_.mode == FlightMode::mission) report_clusters();
   }
@@ -202,35 +172,11 @@ class Flight {
     return false;
   }
 
-  /// Mission mode: every detection is recorded; detections within the
-  /// cluster radius of a cluster's mean join it, and each cluster with
-  /// enough frames is a reported victim, read when the survey ends.
+  /// Mission mode: the clusters of the recorded detections, read when the
+  /// survey ends.
   void report_clusters() {
-    struct Cluster {
-      Eigen::Vector2d sum = Eigen::Vector2d::Zero();
-      double score = 0.0;
-      std::size_t frames = 0;
-      [[nodiscard]] Eigen::Vector2d mean() const { return sum / static_cast<double>(frames); }
-    };
-    std::vector<Cluster> clusters;
-    for (const DetectionRecord& d : record_.detections) {
-      Cluster* home = nullptr;
-      for (Cluster& c : clusters) {
-        if ((c.mean() - d.ground).norm() <= settings_.cluster_radius) {
-          home = &c;
-          break;
-        }
-      }
-      if (home == nullptr) home = &clusters.emplace_back();
-      home->sum += d.ground;
-      home->score += d.score;
-      ++home->frames;
-    }
-    for (const Cluster& c : clusters) {
-      if (c.frames < settings_.min_cluster_frames) continue;
-      record_.reports.push_back(
-          {time(), c.mean(), c.score / static_cast<double>(c.frames), c.frames});
-    }
+    record_.reports = cluster_detections(record_.detections, settings_.cluster_radius,
+                                         settings_.min_cluster_frames, time());
     if (!settings_.keep_trace) record_.detections.clear();
   }
 
@@ -352,7 +298,7 @@ class Flight {
     ParticleSnapshot snapshot;
     snapshot.step = rec.step;
     snapshot.time = time();
-    snapshot.uav = autopilot_.position();
+    snapshot.uav = vehicle_.position();
     for (const SearchState& s : solver.root_particles()) {
       if (s.victim_present) {
         snapshot.victims.emplace_back(s.victim_x, s.victim_y);
@@ -415,7 +361,7 @@ class Flight {
 
   void finish() {
     record_.flight_time = time();
-    record_.distance = autopilot_.distance_flown();
+    record_.distance = vehicle_.autopilot().distance_flown();
     const double radius = scenario_.world.match_radius;
     for (const VictimReport& r : record_.reports) {
       const bool at_victim = record_.victim && (r.position - *record_.victim).norm() <= radius;
@@ -433,21 +379,47 @@ class Flight {
 
   const Scenario& scenario_;
   const MissionSettings& settings_;
-  SimulatedWorld world_;
-  Detector detector_;
-  Autopilot autopilot_;
+  SimulatedVehicle vehicle_;
   ObservationServer server_;
   std::shared_ptr<FootprintMap> seen_;
   /// The ground seen since the planner's model last heard of it.
   std::vector<SearchChange> not_yet_planned_;
   RunRecord record_;
   Eigen::Vector3d commanded_ = Eigen::Vector3d::Zero();  ///< the planner's setpoint
-  double frame_period_ = 0.1;
-  double next_frame_ = 0.0;
   double next_path_ = 0.0;
 };
 
 }  // namespace
+
+std::vector<VictimReport> cluster_detections(std::span<const DetectionRecord> detections,
+                                             double radius, std::size_t min_frames, double time) {
+  struct Cluster {
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    double score = 0.0;
+    std::size_t frames = 0;
+    [[nodiscard]] Eigen::Vector2d mean() const { return sum / static_cast<double>(frames); }
+  };
+  std::vector<Cluster> clusters;
+  for (const DetectionRecord& d : detections) {
+    Cluster* home = nullptr;
+    for (Cluster& c : clusters) {
+      if ((c.mean() - d.ground).norm() <= radius) {
+        home = &c;
+        break;
+      }
+    }
+    if (home == nullptr) home = &clusters.emplace_back();
+    home->sum += d.ground;
+    home->score += d.score;
+    ++home->frames;
+  }
+  std::vector<VictimReport> reports;
+  for (const Cluster& c : clusters) {
+    if (c.frames < min_frames) continue;
+    reports.push_back({time, c.mean(), c.score / static_cast<double>(c.frames), c.frames});
+  }
+  return reports;
+}
 
 std::vector<Eigen::Vector3d> survey_lawnmower(const Scenario& scenario) {
   LawnmowerSettings settings;

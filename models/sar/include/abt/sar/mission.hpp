@@ -22,6 +22,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -146,7 +147,9 @@ struct StepRecord {
   std::size_t episodes_repaired = 0;  ///< episodes that repair recomputed
   std::size_t episodes = 0;
   std::size_t particles = 0;  ///< root particles after the update
-  std::string update;         ///< the update's status
+  /// The update's status; onboard (onboard.hpp) also "late" (the planner
+  /// missed the deadline) or "skipped: <fault>" (the step taught nothing).
+  std::string update;
 };
 
 /// The victim part of the belief at one step (for pictures).
@@ -203,6 +206,14 @@ struct RunRecord {
   /// the recorded detections are read, as in the paper).
   std::optional<double> time_to_locate;
 };
+
+/// Mission mode's reading of the detections: each joins the first cluster
+/// whose mean lies within `radius` of it (else starts one), and each cluster
+/// of at least `min_frames` detections is a victim reported at `time`, at
+/// the cluster's mean with its mean score.
+[[nodiscard]] std::vector<VictimReport> cluster_detections(
+    std::span<const DetectionRecord> detections, double radius, std::size_t min_frames,
+    double time);
 
 /// The scenario's lawnmower: its survey altitude and overlap, its camera,
 /// from the corner nearest its start.
