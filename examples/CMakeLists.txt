@@ -1,4 +1,10 @@
 add_subdirectory(quickstart)
+add_subdirectory(embed)
 if(TARGET abt::sar AND TARGET abt_bench_support)
   add_subdirectory(sar-mission)
+endif()
+# The ROS 1 binding: only where Debian's ROS packages are found (examples/ros).
+option(ABT_BUILD_ROS "Build the ROS 1 binding and its integration test where ROS is found" ON)
+if(ABT_BUILD_ROS AND TARGET abt::sar AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/ros/CMakeLists.txt")
+  add_subdirectory(ros)
 endif()

@@ -31,3 +31,29 @@ if(TARGET sar-mission)
   set_tests_properties(examples.sar_mission.bad_scenario PROPERTIES
     PASS_REGULAR_EXPRESSION "missing\\.yaml: cannot open the scenario file")
 endif()
+
+# embed: the solver inside a host's fixed-rate loop. The checks are on what it
+# prints, never on timings: deadline misses are reported, not failures.
+if(TARGET abt-embed)
+  # An episode budget and a seed: the same run everywhere, which docks.
+  add_test(NAME examples.embed.docks
+    COMMAND abt-embed --episodes 2000 --seed 3 --period-ms 20 --cycles 40)
+  set_tests_properties(examples.embed.docks PROPERTIES
+    PASS_REGULAR_EXPRESSION "cycle  6  sensor 8 .*-> dock .*\nembed: docked at the charger in cycle 6, 0 bumps; 7 cycles, deadline kept in [0-9]+, missed in [0-9]+")
+  # The operator thread presses abort after one cycle: improve() reports stopped.
+  add_test(NAME examples.embed.abort
+    COMMAND abt-embed --episodes 2000 --seed 3 --period-ms 50 --abort-after 1)
+  set_tests_properties(examples.embed.abort PROPERTIES
+    PASS_REGULAR_EXPRESSION "improve stopped .*-> wait .*\nembed: planning stopped by the operator in cycle [0-9]+ \\(abort pressed after 1 cycle\\)")
+  # Planning to the cycle's deadline (wall clock): whatever it does, it ends
+  # with the summary.
+  add_test(NAME examples.embed.deadline COMMAND abt-embed --cycles 3 --period-ms 20 --seed 3)
+  set_tests_properties(examples.embed.deadline PROPERTIES
+    PASS_REGULAR_EXPRESSION "embed: [^\n]*; [1-3] cycles, deadline kept in [0-3], missed in [0-3], longest cycle [0-9.]+ ms of 20 ms")
+  add_test(NAME examples.embed.bad_value COMMAND abt-embed --cycles zero)
+  set_tests_properties(examples.embed.bad_value PROPERTIES
+    PASS_REGULAR_EXPRESSION "abt-embed: --cycles needs a whole number from 1 to 1000000, got \"zero\"")
+  add_test(NAME examples.embed.unknown_option COMMAND abt-embed --speed 3)
+  set_tests_properties(examples.embed.unknown_option PROPERTIES
+    PASS_REGULAR_EXPRESSION "abt-embed: unknown option \"--speed\"")
+endif()
