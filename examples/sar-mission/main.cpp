@@ -79,8 +79,7 @@ DetectorProfile detector_for(const Options& o, Scenario& scenario) {
                     o.detector.ends_with(".yml");
   DetectorProfile profile =
       file ? load_detector_profile(o.detector) : DetectorProfile::builtin(o.detector);
-  if (profile.camera == "thermal") scenario.camera = Camera::thermal();
-  if (profile.camera == "rgb") scenario.camera = Camera::rgb();
+  if (const std::optional<Camera> camera = preset_camera(profile)) scenario.camera = *camera;
   return profile;
 }
 

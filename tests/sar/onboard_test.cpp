@@ -525,6 +525,8 @@ onboard: {step_deadline_ms: 800, tick: 0.05, max_pose_age: 0.3, guard_margin: 1.
                                                          "test.yaml");
   EXPECT_EQ(c.settings.mission.mode, FlightMode::offboard);
   EXPECT_EQ(c.settings.mission.detector.camera, "thermal");
+  EXPECT_EQ(c.scenario.camera.width_px, abt::sar::Camera::thermal().width_px);
+  EXPECT_EQ(c.scenario.camera.height_px, abt::sar::Camera::thermal().height_px);
   EXPECT_EQ(c.seed, 42U);
   EXPECT_EQ(c.settings.mission.planner.step_episodes, 150U);
   EXPECT_EQ(c.settings.mission.planner.max_depth, abt::sar::PlannerBudget{}.max_depth);

@@ -354,4 +354,10 @@ Frame Detector::frame(const CameraPose& truth, SimulatedWorld& world) const {
   return frame;
 }
 
+std::optional<Camera> preset_camera(const DetectorProfile& profile) {
+  if (profile.camera == "rgb") return Camera::rgb();
+  if (profile.camera == "thermal") return Camera::thermal();
+  return std::nullopt;
+}
+
 }  // namespace abt::sar

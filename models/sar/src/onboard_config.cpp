@@ -123,6 +123,10 @@ OnboardConfig parse_onboard_config(std::string_view yaml, std::string_view sourc
     } catch (const InvalidArgument& e) {
       f->fail(e.what());
     }
+    // The payload the detector runs on (the thermal detector, the thermal camera).
+    if (const std::optional<Camera> camera = preset_camera(mission.detector)) {
+      config.scenario.camera = *camera;
+    }
   }
   if (const std::optional<Field> f = root.get("seed")) {
     const double value = f->as_number();

@@ -100,6 +100,11 @@ struct DetectorProfile {
   [[nodiscard]] static DetectorProfile builtin(std::string_view name);
 };
 
+/// The camera preset a profile runs on (Camera::rgb() or Camera::thermal()
+/// for `camera` "rgb" or "thermal"); nullopt for any other name, which leaves
+/// the scenario's own camera in use.
+[[nodiscard]] std::optional<Camera> preset_camera(const DetectorProfile& profile);
+
 /// Reads a profile from YAML (the format of models/sar/detectors/*.yaml);
 /// errors name the file, line and key, as scenario files do.
 [[nodiscard]] DetectorProfile load_detector_profile(const std::filesystem::path& path);
