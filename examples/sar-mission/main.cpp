@@ -5,6 +5,9 @@
 //   sar-mission run       one mission in one flight mode, with pictures
 //   sar-mission evaluate  Monte Carlo runs per mode and victim site: the tables
 //   sar-mission plan      the mission mode's lawnmower as a QGroundControl .plan
+//   sar-mission onboard   the onboard loop (as the ROS node runs it) against the
+//                         simulated UAV, in simulated time: a dry run of a
+//                         configuration (docs/INTEGRATION.md)
 
 #include <CLI/CLI.hpp>
 
@@ -23,8 +26,10 @@
 #include "abt/sar/evaluation.hpp"
 #include "abt/sar/lawnmower.hpp"
 #include "abt/sar/mission.hpp"
+#include "abt/sar/onboard.hpp"
 #include "abt/sar/report.hpp"
 #include "abt/sar/scenario.hpp"
+#include "abt/sar/sim_vehicle.hpp"
 #include "abt_bench/format.hpp"
 #include "abt_bench/progress.hpp"
 
@@ -57,6 +62,8 @@ struct Options {
   std::optional<double> threshold;
   std::optional<std::size_t> inspection_steps;
   bool no_progress = false;
+  std::string config;
+  std::optional<std::uint64_t> onboard_seed;
 };
 
 Scenario load(const Options& o) {
@@ -286,6 +293,90 @@ int plan_command(const Options& o) {
   return 0;
 }
 
+double median(std::vector<double> values) {
+  if (values.empty()) return std::nan("");
+  const auto mid = values.begin() + static_cast<long>(values.size() / 2);
+  std::nth_element(values.begin(), mid, values.end());
+  return *mid;
+}
+
+int onboard_command(const Options& o) {
+  OnboardConfig config =
+      o.config.empty() ? default_onboard_config() : load_onboard_config(o.config);
+  if (!o.modes.empty()) {
+    if (o.modes.size() != 1) throw UsageError("onboard flies one mode: give --mode once");
+    config.settings.mission.mode = parse_flight_mode(o.modes.front());
+  }
+  const std::uint64_t seed = o.onboard_seed.value_or(config.seed);
+  const Scenario& scenario = config.scenario;
+  const std::string site = o.sites.empty() ? "L1" : o.sites.front();
+  const std::optional<Eigen::Vector2d> victim = site == kRandomSite
+                                                    ? std::optional(random_victim(scenario, seed))
+                                                    : victim_at(scenario, site);
+  const MissionSettings& mission = config.settings.mission;
+  SimulatedVehicle vehicle(scenario, mission.detector, mission.autopilot, victim, seed);
+  OnboardPlanner planner(scenario, config.settings, seed);
+  OnboardRecord record = planner.run(vehicle, vehicle, vehicle, vehicle);
+  RunRecord& run = record.run;
+  run.site = site;
+  run.seed = seed;
+  run.victim = victim;
+  run.mean_wind = vehicle.world().mean_wind_speed();
+  run.distance = vehicle.autopilot().distance_flown();
+
+  const fs::path dir = o.out;
+  make_dir(dir);
+  std::vector<fs::path> written;
+  const std::span<const RunRecord> one(&run, 1);
+  written.push_back(
+      write_file(dir, "path.svg", [&](std::ostream& s) { write_paths_svg(s, scenario, one); }));
+  written.push_back(write_file(dir, "reports.geojson",
+                               [&](std::ostream& s) { write_reports_geojson(s, scenario, one); }));
+  written.push_back(
+      write_file(dir, "run.json", [&](std::ostream& s) { write_run_json(s, scenario, run); }));
+
+  std::vector<double> answered;
+  for (const StepRecord& step : run.steps) {
+    if (step.update.rfind("skipped", 0) != 0) answered.push_back(step.planning_ms);
+  }
+  std::size_t clamped = 0;
+  std::size_t held = 0;
+  for (const SetpointRecord& sp : record.setpoints) {
+    clamped += sp.guard == SetpointGuard::Action::clamped ? 1 : 0;
+    held += sp.guard == SetpointGuard::Action::held ? 1 : 0;
+  }
+  std::cout << "sar-mission onboard: " << scenario.name << ", " << to_string(run.mode)
+            << " mode, victim " << site << ", "
+            << (o.config.empty() ? std::string("built-in configuration") : o.config) << ", seed "
+            << seed << " (simulated time)\n";
+  std::cout << "  flight " << fmt(run.flight_time, 1) << " s, " << fmt(run.distance, 1) << " m, "
+            << run.frames << " frames; " << run.end_reason << "\n";
+  std::cout << "  planner: " << run.steps.size() << " steps, " << record.late_steps
+            << " late; observation to setpoint median " << fmt(median(answered), 1)
+            << " ms, longest " << fmt(record.max_response_ms, 1) << " ms (deadline "
+            << config.settings.step_deadline.count() << " ms)\n";
+  std::cout << "  setpoints: " << record.setpoints.size() << " sent, " << clamped
+            << " moved in by the guard (to " << fmt(config.settings.guard_margin, 1)
+            << " m inside the area and within the altitude limits), " << held << " held\n";
+  std::cout << "  faults: " << (record.faults.empty() ? "none" : "") << "\n";
+  for (const FaultRecord& f : record.faults) {
+    std::cout << "    t = " << fmt(f.time, 1) << " s: " << f.reason << "\n";
+  }
+  for (const VictimReport& r : run.reports) {
+    const GeoPoint g = scenario.frame.to_geodetic({r.position.x(), r.position.y(), 0.0});
+    const std::string off =
+        victim ? ", " + fmt((r.position - *victim).norm(), 1) + " m from the truth" : "";
+    std::cout << "  victim reported at t = " << fmt(r.time, 1) << " s: lat "
+              << fmt(g.latitude_deg, 7) << ", lon " << fmt(g.longitude_deg, 7) << " (local "
+              << fmt(r.position.x(), 1) << ", " << fmt(r.position.y(), 1) << " m), confidence "
+              << fmt(r.confidence, 2) << off << "\n";
+  }
+  if (run.reports.empty()) std::cout << "  no victim reported\n";
+  std::cout << "  wrote:\n";
+  for (const fs::path& p : written) std::cout << "    " << p.string() << "\n";
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -353,6 +444,20 @@ int main(int argc, char** argv) {
   CLI::App* plan =
       app.add_subcommand("plan", "Write the lawnmower survey as a QGroundControl .plan");
   common(plan);
+  CLI::App* onboard = app.add_subcommand(
+      "onboard", "The onboard loop against the simulated UAV, in simulated time (a dry run)");
+  onboard
+      ->add_option("--config", o.config,
+                   "Onboard configuration YAML (default: the built-in scenario and settings)")
+      ->type_name("FILE");
+  onboard->add_option("--mode", o.modes, "Flight mode (default: the configuration's)")
+      ->expected(1)
+      ->type_name("MODE");
+  onboard->add_option("--site", o.sites, "Victim site: L1, L2, random, none or x,y (default L1)")
+      ->expected(1)
+      ->type_name("SITE");
+  onboard->add_option("--seed", o.onboard_seed, "Seed (default: the configuration's)");
+  onboard->add_option("--out", o.out, "Output folder")->capture_default_str();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -364,6 +469,7 @@ int main(int argc, char** argv) {
       return run_command(o);
     }
     if (eval->parsed()) return evaluate_command(o);
+    if (onboard->parsed()) return onboard_command(o);
     return plan_command(o);
   } catch (const UsageError& e) {
     std::cerr << "sar-mission: error: " << e.what() << '\n';

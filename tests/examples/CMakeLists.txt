@@ -23,6 +23,17 @@ if(TARGET sar-mission)
     COMMAND sar-mission plan --out "${_sar_out}/survey.plan")
   set_tests_properties(examples.sar_mission.plan PROPERTIES
     PASS_REGULAR_EXPRESSION "10 waypoints, 330\\.9 m at 16\\.0 m")
+  # onboard: the ROS node's loop against the simulated UAV; the built-in
+  # configuration confirms the victim at L1 (seed 1).
+  add_test(NAME examples.sar_mission.onboard
+    COMMAND sar-mission onboard --site L1 --seed 1 --out "${_sar_out}/onboard")
+  set_tests_properties(examples.sar_mission.onboard PROPERTIES
+    PASS_REGULAR_EXPRESSION "hybrid mode, victim L1.*; confirmed\n.*0 late.*faults: none.*[0-2]\.[0-9] m from the truth.*run\.json")
+  file(WRITE "${_sar_out}/bad-onboard.yaml" "onboard:\n  step_deadline_ms: 0\n")
+  add_test(NAME examples.sar_mission.onboard_bad_config
+    COMMAND sar-mission onboard --config "${_sar_out}/bad-onboard.yaml")
+  set_tests_properties(examples.sar_mission.onboard_bad_config PROPERTIES
+    PASS_REGULAR_EXPRESSION "bad-onboard\.yaml:2:21: onboard\.step_deadline_ms: must be at least 1, got 0")
   add_test(NAME examples.sar_mission.bad_mode COMMAND sar-mission run --mode survey)
   set_tests_properties(examples.sar_mission.bad_mode PROPERTIES
     PASS_REGULAR_EXPRESSION "unknown flight mode \"survey\"")
