@@ -32,6 +32,14 @@ constexpr std::size_t kReplenishAttempts = 10;
 /// How often the path is sampled into the record (s of the runtime clock).
 constexpr double kPathPeriod = 0.5;
 
+/// How much sooner than a deadline the loop stops waiting for the planner,
+/// so that the hover it then sends is out by the deadline: the thread's
+/// wake-up takes a millisecond or two on a loaded machine (measured with
+/// sar-mission onboard; docs/INTEGRATION.md).
+std::chrono::milliseconds wake_slack(std::chrono::milliseconds deadline) {
+  return std::min(std::chrono::milliseconds(5), deadline / 20);
+}
+
 double ms_between(WallClock::time_point from, WallClock::time_point to) {
   return std::chrono::duration<double, std::milli>(to - from).count();
 }
@@ -596,7 +604,7 @@ class OnboardPlanner::Loop {
         [this, prior, from, seen, max_steps](std::stop_token token) {
           planner_.start(prior, from, seen, max_steps, std::move(token));
         },
-        boot_start + settings_.boot_deadline);
+        boot_start + settings_.boot_deadline - wake_slack(settings_.boot_deadline));
     record_.run.boot_planning_ms =
         std::max(record_.run.boot_planning_ms, ms_between(boot_start, WallClock::now()));
     if (!booted) {
@@ -662,7 +670,8 @@ class OnboardPlanner::Loop {
       }
       std::vector<SearchChange> changes = std::exchange(unplanned_, {});
       SearchPlanner::StepResult result;
-      const auto deadline = observed + settings_.step_deadline;
+      const auto deadline =
+          observed + settings_.step_deadline - wake_slack(settings_.step_deadline);
       // The planner plans until 90 % of the deadline, so that its answer is
       // normally in before the loop stops waiting.
       const auto plan_until = observed + settings_.step_deadline * 9 / 10;
