@@ -28,6 +28,16 @@ packages=(
   libgeographiclib-dev
   libyaml-cpp-dev
   libboost-dev
+  # the ROS 1 binding (examples/ros) and its integration test: roscpp and the
+  # messages, found through pkg-config; roscore, rosparam and rostopic
+  pkgconf
+  libroscpp-dev
+  libstd-msgs-dev
+  libgeometry-msgs-dev
+  libros-rosgraph-msgs-dev
+  python3-roslaunch
+  python3-rosparam
+  python3-rostopic
 )
 
 if [[ "${ABT_SKIP_DEPS:-0}" == 1 ]]; then

@@ -26,3 +26,12 @@ cmake -S . -B "$build_dir" \
   "${env_args[@]}" "$@"
 cmake --build "$build_dir" --parallel "$jobs"
 ctest --test-dir "$build_dir" --output-on-failure --parallel "$jobs"
+
+# What the ROS integration test measured (the setpoint rate, the planner's
+# step times, the victim), for the log: CTest shows a passing test's output
+# only in its own log file.
+log="$build_dir/Testing/Temporary/LastTest.log"
+if [[ -f "$log" ]] && grep -q '^abt-sim-uav: end' "$log"; then
+  echo "== ros_integration measured:"
+  grep -E '^abt-sim-uav: |^  (setpoints|planner|victim|UAV): ' "$log"
+fi
