@@ -13,6 +13,7 @@ abt_sar_find(GeographicLib 1.49)
 abt_sar_find(yaml-cpp 0.6 CONFIG)
 abt_sar_find(nlohmann_json 3.2 CONFIG)
 abt_sar_find(octomap 1.9 CONFIG)
+abt_sar_find(Threads)  # the onboard loop's planner thread (onboard.cpp)
 
 # Debian's OctoMap (1.9) exports un-namespaced targets `octomap` and
 # `octomath` rather than octomap::octomap; other builds of OctoMap differ.

@@ -50,7 +50,7 @@ target_include_directories(abt_sar PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(abt_sar
   PUBLIC abt_core Eigen3::Eigen
-  PRIVATE GeographicLib::GeographicLib octomap yaml-cpp nlohmann_json::nlohmann_json
+  PRIVATE GeographicLib::GeographicLib octomap yaml-cpp nlohmann_json::nlohmann_json Threads::Threads
           $<BUILD_INTERFACE:abt_warnings> $<BUILD_INTERFACE:abt_sanitize>)
 target_compile_features(abt_sar PUBLIC cxx_std_20)
 

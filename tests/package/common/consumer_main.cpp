@@ -25,6 +25,7 @@ int main() {
 #endif
 #ifdef ABT_TEST_SAR
   failed |= sar_check::run_search_check();
+  failed |= sar_check::run_onboard_check();
 #endif
   return failed;
 }

@@ -1,14 +1,19 @@
 #pragma once
 /// The SAR half of the package checks: the paper's field trial from abt::sar
 /// (its built-in scenario, so the YAML, GeographicLib and OctoMap parts are
-/// all linked), planned for a few hundred episodes from the start corner.
+/// all linked), planned for a few hundred episodes from the start corner;
+/// then the onboard loop against the simulated UAV for three planner steps
+/// (its planner thread linked too).
 
 #include <cstdio>
 #include <optional>
+#include <stop_token>
 #include <string>
 
 #include "abt/abt.hpp"
+#include "abt/sar/onboard.hpp"
 #include "abt/sar/scenario.hpp"
+#include "abt/sar/sim_vehicle.hpp"
 #include "abt/sar/victim_search.hpp"
 
 namespace sar_check {
@@ -31,6 +36,42 @@ inline int run_search_check() {
     return 1;
   }
   std::printf("sar: first action %s\n", std::string(abt::sar::to_string(*action)).c_str());
+  return 0;
+}
+
+/// Stops the loop after three planner steps.
+class ThreeSteps final : public abt::sar::OnboardObserver {
+ public:
+  explicit ThreeSteps(std::stop_source& stop) : stop_(stop) {}
+  void on_step(const abt::sar::StepRecord&) override {
+    if (++steps_ == 3) stop_.request_stop();
+  }
+
+ private:
+  std::stop_source& stop_;
+  int steps_ = 0;
+};
+
+inline int run_onboard_check() {
+  abt::sar::OnboardConfig config = abt::sar::default_onboard_config();
+  config.settings.mission.mode = abt::sar::FlightMode::offboard;
+  config.settings.mission.planner.boot_episodes = 300;
+  config.settings.mission.planner.step_episodes = 50;
+  config.settings.mission.planner.particles = 100;
+  const abt::sar::MissionSettings& mission = config.settings.mission;
+  abt::sar::SimulatedVehicle vehicle(config.scenario, mission.detector, mission.autopilot,
+                                     std::nullopt, 1);
+  abt::sar::OnboardPlanner planner(config.scenario, config.settings, 1);
+  std::stop_source stop;
+  ThreeSteps observer(stop);
+  const abt::sar::OnboardRecord record =
+      planner.run(vehicle, vehicle, vehicle, vehicle, stop.get_token(), &observer);
+  if (record.run.steps.size() != 3 || record.run.end_reason != "stopped") {
+    std::printf("sar: the onboard loop flew %zu steps and ended \"%s\"\n", record.run.steps.size(),
+                record.run.end_reason.c_str());
+    return 1;
+  }
+  std::printf("sar: onboard, 3 steps, %zu setpoints\n", record.setpoints.size());
   return 0;
 }
 
