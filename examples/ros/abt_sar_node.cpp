@@ -46,6 +46,7 @@
 #include "ros_messages.hpp"
 #include "ros_params.hpp"
 
+using abt_ros::fixed;
 using abt_ros::FrameLink;
 using abt_ros::ParamError;
 using abt_ros::Params;
@@ -61,12 +62,6 @@ std::atomic<bool> g_interrupted{false};
 static_assert(std::atomic<bool>::is_always_lock_free);
 
 extern "C" void on_signal(int /*signal*/) { g_interrupted.store(true); }
-
-std::string fixed(double v, int decimals) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, v);
-  return buffer;
-}
 
 /// Everything the parameters decide.
 struct Setup {

@@ -15,15 +15,16 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <numbers>
 #include <optional>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <utility>
 
 #include <Eigen/Core>
 
+#include "abt/sar/detail/format.hpp"
 #include "abt/sar/onboard.hpp"
 #include "ros_messages.hpp"
 
@@ -35,10 +36,13 @@ class ParamError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-inline std::string format_number(double v) {
-  std::ostringstream out;
-  out << v;
-  return out.str();
+using abt::detail::format_number;
+
+/// `v` with `decimals` digits after the point, for the nodes' logs.
+inline std::string fixed(double v, int decimals) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, v);
+  return buffer;
 }
 
 /// A parameter's value as the message shows it.

@@ -39,6 +39,7 @@
 #include "ros_messages.hpp"
 #include "ros_params.hpp"
 
+using abt_ros::fixed;
 using abt_ros::FrameLink;
 using abt_ros::ParamError;
 using abt_ros::Params;
@@ -63,12 +64,6 @@ __attribute__((format(printf, 1, 2))) void say(const char* format, ...) {
   std::vprintf(format, args);
   va_end(args);
   std::fflush(stdout);
-}
-
-std::string fixed(double v, int decimals) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, v);
-  return buffer;
 }
 
 struct Setup {

@@ -17,6 +17,7 @@
 #include "abt/sar/sim_vehicle.hpp"
 #include "abt/solver.hpp"
 #include "frame_intake.hpp"
+#include "planner_setup.hpp"
 
 namespace abt::sar {
 
@@ -24,30 +25,11 @@ namespace {
 
 constexpr std::array<std::string_view, 3> kModeNames = {"mission", "offboard", "hybrid"};
 
-/// Rejection-sampling attempts per missing particle in an update.
-constexpr std::size_t kReplenishAttempts = 10;
-
 /// How often the path is sampled into the record (s).
 constexpr double kPathPeriod = 0.5;
 
 void require(bool ok, std::string_view where, const char* field, const std::string& what) {
   if (!ok) detail::raise<InvalidArgument>(std::string(where) + "." + field + ": " + what);
-}
-
-std::string_view update_name(UpdateStatus status) {
-  switch (status) {
-    case UpdateStatus::ok:
-      return "ok";
-    case UpdateStatus::replenished:
-      return "replenished";
-    case UpdateStatus::short_of_particles:
-      return "short of particles";
-    case UpdateStatus::unseen_observation:
-      return "unseen observation";
-    case UpdateStatus::depleted:
-      return "depleted";
-  }
-  return "?";
 }
 
 double milliseconds_since(std::chrono::steady_clock::time_point start) {
@@ -197,18 +179,9 @@ class Flight {
     problem.settings.max_time = std::min(
         scenario_.settings.max_time, static_cast<double>(max_steps) * scenario_.settings.time_step);
     const PlannerBudget& budget = settings_.planner;
-    SolverOptions options;
-    options.exploration = budget.exploration;
-    options.max_depth = budget.max_depth;
-    options.rollout_depth = budget.max_depth;
-    options.min_particles = budget.particles;
-    options.initial_particles = budget.particles;
-    // An unexpected observation is common (measured against modelled
-    // confidence); few rejection attempts keep its update short, and the
-    // model's particle generation fills the rest.
-    options.replenish_attempts_per_particle = kReplenishAttempts;
-    options.seed = derive_seed(record_.seed, 2 + record_.inspections.size());
-    Solver<VictimSearchModel> solver(VictimSearchModel(std::move(problem)), options);
+    Solver<VictimSearchModel> solver(
+        VictimSearchModel(std::move(problem)),
+        detail::planner_options(budget, derive_seed(record_.seed, 2 + record_.inspections.size())));
 
     auto start = std::chrono::steady_clock::now();
     (void)solver.improve(budget.boot_wall.count() > 0 ? Budget::wall(budget.boot_wall)
@@ -246,7 +219,7 @@ class Flight {
       }
       start = std::chrono::steady_clock::now();
       const UpdateResult update = solver.update(action, o);
-      rec.update = update_name(update.status);
+      rec.update = detail::update_name(update.status);
       if (update.status == UpdateStatus::depleted) {
         // Nothing the model can explain: plan again from the prior, here.
         record_.steps.push_back(std::move(rec));
@@ -275,21 +248,13 @@ class Flight {
       record_.max_planning_ms = std::max(record_.max_planning_ms, rec.planning_ms);
       keep_particles(solver, rec);
       record_.steps.push_back(std::move(rec));
-      if (inspection && absent_share(solver) >= settings_.discard_belief) return false;
+      if (inspection && detail::absent_share(solver) >= settings_.discard_belief) return false;
       if (seen_->coverage() >= 1.0) {
         record_.end_reason = "area covered";
         return false;
       }
     }
     return false;
-  }
-
-  static double absent_share(const Solver<VictimSearchModel>& solver) {
-    const std::vector<SearchState> particles = solver.root_particles();
-    if (particles.empty()) return 0.0;
-    const auto absent = std::count_if(particles.begin(), particles.end(),
-                                      [](const SearchState& s) { return !s.victim_present; });
-    return static_cast<double>(absent) / static_cast<double>(particles.size());
   }
 
   void keep_particles(const Solver<VictimSearchModel>& solver, const StepRecord& rec) {

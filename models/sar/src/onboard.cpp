@@ -18,16 +18,13 @@
 #include "abt/sar/lawnmower.hpp"
 #include "abt/solver.hpp"
 #include "frame_intake.hpp"
+#include "planner_setup.hpp"
 
 namespace abt::sar {
 
 namespace {
 
 using WallClock = std::chrono::steady_clock;
-
-/// Rejection-sampling attempts per missing particle in an update (as the
-/// mission simulator's planner).
-constexpr std::size_t kReplenishAttempts = 10;
 
 /// How often the path is sampled into the record (s of the runtime clock).
 constexpr double kPathPeriod = 0.5;
@@ -42,22 +39,6 @@ std::chrono::milliseconds wake_slack(std::chrono::milliseconds deadline) {
 
 double ms_between(WallClock::time_point from, WallClock::time_point to) {
   return std::chrono::duration<double, std::milli>(to - from).count();
-}
-
-std::string_view update_name(UpdateStatus status) {
-  switch (status) {
-    case UpdateStatus::ok:
-      return "ok";
-    case UpdateStatus::replenished:
-      return "replenished";
-    case UpdateStatus::short_of_particles:
-      return "short of particles";
-    case UpdateStatus::unseen_observation:
-      return "unseen observation";
-    case UpdateStatus::depleted:
-      return "depleted";
-  }
-  return "?";
 }
 
 std::string seconds_text(double s) {
@@ -235,16 +216,10 @@ void AbtPlanner::start(const VictimPrior& prior, const Eigen::Vector3d& uav,
   problem.settings.max_time = std::min(
       scenario.settings.max_time, static_cast<double>(max_steps) * scenario.settings.time_step);
   const PlannerBudget& budget = state_->budget;
-  SolverOptions options;
-  options.exploration = budget.exploration;
-  options.max_depth = budget.max_depth;
-  options.rollout_depth = budget.max_depth;
-  options.min_particles = budget.particles;
-  options.initial_particles = budget.particles;
-  options.replenish_attempts_per_particle = kReplenishAttempts;
-  options.seed = derive_seed(state_->seed, ++state_->starts);
   state_->solver.reset();
-  state_->solver.emplace(VictimSearchModel(std::move(problem)), options);
+  state_->solver.emplace(
+      VictimSearchModel(std::move(problem)),
+      detail::planner_options(budget, derive_seed(state_->seed, ++state_->starts)));
   Budget boot = budget.boot_wall.count() > 0 ? Budget::wall(budget.boot_wall)
                                              : Budget::episodes(budget.boot_episodes);
   (void)state_->solver->improve(boot.with_stop(std::move(stop)));
@@ -261,7 +236,7 @@ SearchPlanner::StepResult AbtPlanner::step(Move action, const SearchObservation&
   StepResult result;
   auto start = WallClock::now();
   const UpdateResult update = solver.update(action, o);
-  result.update = update_name(update.status);
+  result.update = detail::update_name(update.status);
   result.particles = update.particles;
   result.update_ms = ms_between(start, WallClock::now());
   if (update.status == UpdateStatus::depleted) {
@@ -286,13 +261,7 @@ SearchPlanner::StepResult AbtPlanner::step(Move action, const SearchObservation&
   return result;
 }
 
-double AbtPlanner::absent_share() const {
-  const std::vector<SearchState> particles = state_->started().root_particles();
-  if (particles.empty()) return 0.0;
-  const auto absent = std::count_if(particles.begin(), particles.end(),
-                                    [](const SearchState& s) { return !s.victim_present; });
-  return static_cast<double>(absent) / static_cast<double>(particles.size());
-}
+double AbtPlanner::absent_share() const { return detail::absent_share(state_->started()); }
 
 const VictimSearchModel& AbtPlanner::model() const { return state_->started().model(); }
 
