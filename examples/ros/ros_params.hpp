@@ -18,6 +18,7 @@
 #include <cstdio>
 #include <numbers>
 #include <optional>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <utility>
