@@ -25,7 +25,8 @@ abt_add_gtest(NAME abt_sar_tests
   LIBS abt::sar)
 target_compile_definitions(abt_sar_tests PRIVATE
   ABT_SAR_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
-  ABT_SAR_SCENARIOS="${PROJECT_SOURCE_DIR}/models/sar/scenarios")
+  ABT_SAR_SCENARIOS="${PROJECT_SOURCE_DIR}/models/sar/scenarios"
+  ABT_ONBOARD_CONFIGS="${PROJECT_SOURCE_DIR}/examples/ros/config")
 # The conformance battery lives in tests/support/.
 target_include_directories(abt_sar_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/..")
 

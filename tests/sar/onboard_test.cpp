@@ -556,6 +556,17 @@ TEST(OnboardConfig, ErrorsNameTheFileLineAndKey) {
   EXPECT_EQ(error("seed: -1\n"), "node.yaml:1:7: seed: must be a whole number >= 0, got -1");
 }
 
+TEST(OnboardConfig, TheShippedConfigurationsRead) {
+  const OnboardConfig test = abt::sar::load_onboard_config(ABT_ONBOARD_CONFIGS "/test_hybrid.yaml");
+  EXPECT_EQ(test.settings.mission.mode, FlightMode::hybrid);
+  EXPECT_EQ(test.settings.mission.planner.step_episodes, 300U);
+  const OnboardConfig paper =
+      abt::sar::load_onboard_config(ABT_ONBOARD_CONFIGS "/paper_hybrid.yaml");
+  EXPECT_EQ(paper.settings.mission.planner.step_wall, std::chrono::milliseconds(500));
+  EXPECT_EQ(paper.settings.step_deadline, std::chrono::milliseconds(600));
+  EXPECT_EQ(paper.settings.mission.planner.boot_wall, std::chrono::milliseconds(4000));
+}
+
 TEST(OnboardConfig, AnEmptyFileIsTheBuiltInScenarioWithTheDefaults) {
   const OnboardConfig c = abt::sar::parse_onboard_config("", "empty.yaml");
   EXPECT_EQ(c.scenario.name, trial().name);
