@@ -33,5 +33,6 @@ ctest --test-dir "$build_dir" --output-on-failure --parallel "$jobs"
 log="$build_dir/Testing/Temporary/LastTest.log"
 if [[ -f "$log" ]] && grep -q '^abt-sim-uav: end' "$log"; then
   echo "== ros_integration measured:"
-  grep -E '^abt-sim-uav: |^  (setpoints|planner|victim|UAV): ' "$log"
+  awk '/Testing: ros_integration$/ { on = 1 } on && /<end of output>/ { exit } on' "$log" |
+    grep -E '^abt-sim-uav: |^  (setpoints|planner|victim|UAV): '
 fi
