@@ -24,6 +24,13 @@ if(_abt_ros_missing)
   list(JOIN _abt_ros_missing ", " _abt_ros_missing_text)
   message(STATUS "examples/ros: ROS 1 packages not found (${_abt_ros_missing_text}); "
                  "the ROS binding and its test are not built")
+  # The test suite says so too: the integration test is listed as skipped.
+  if(ABT_BUILD_TESTS)
+    add_test(NAME ros_integration
+      COMMAND bash -c "echo 'SKIP: the ROS 1 packages were not found when abt was configured \
+(${_abt_ros_missing_text}); install them with scripts/install-deps.sh and configure again'; exit 77")
+    set_tests_properties(ros_integration PROPERTIES SKIP_RETURN_CODE 77 LABELS slow)
+  endif()
   return()
 endif()
 
