@@ -285,6 +285,8 @@ TEST(OnboardFaults, AStalePoseHoldsTheLastKnownPositionThenEndsTheRun) {
   OnboardPlanner planner(trial(), s, 5);
   const OnboardRecord record = planner.run(pose, v, v, v);
   ASSERT_TRUE(has_fault(record, "pose stale"));
+  // Recorded once when it started, not at every poll while it lasted.
+  EXPECT_EQ(record.faults.size(), 1U) << record.faults.back().reason;
   EXPECT_EQ(record.run.end_reason.rfind("faults for 10", 0), 0U) << record.run.end_reason;
   // After the fault, every setpoint is the hold at the last pose seen.
   const Eigen::Vector3d last_seen = record.run.path.back().position;

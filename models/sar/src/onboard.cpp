@@ -358,33 +358,45 @@ class OnboardPlanner::Loop {
 
   // ---- the sources ----
 
-  /// Reads the pose source: the position, or a fault's reason.
-  std::optional<std::string> read_pose() {
+  /// A fault of the input: what kind (a fault is recorded when it starts or
+  /// its kind changes, not again at every poll while it lasts) and what
+  /// exactly, for the record.
+  struct Fault {
+    std::string_view kind;
+    std::string reason;
+  };
+
+  /// Reads the pose source: the position, or the fault.
+  std::optional<Fault> read_pose() {
     const std::optional<PoseReading> pose = pose_.latest_pose();
-    if (!pose) return "no pose from the autopilot";
+    if (!pose) return Fault{"no pose", "no pose from the autopilot"};
     if (!pose->position.allFinite() || !std::isfinite(pose->stamp)) {
-      return "pose malformed: " + detail::format_point(pose->position) + " at " +
-             detail::format_number(pose->stamp);
+      return Fault{"pose malformed", "pose malformed: " + detail::format_point(pose->position) +
+                                         " at " + detail::format_number(pose->stamp)};
     }
     const double age = clock_.now() - pose->stamp;
-    if (age > settings_.max_pose_age) return "pose stale (" + seconds_text(age) + " old)";
+    if (age > settings_.max_pose_age) {
+      return Fault{"pose stale", "pose stale (" + seconds_text(age) + " old)"};
+    }
     pose_now_ = pose->position;
     return std::nullopt;
   }
 
   /// Why `frame` cannot be used, or nothing.
-  [[nodiscard]] std::optional<std::string> malformed(const Frame& frame) const {
-    if (!std::isfinite(frame.time)) return "a frame's time stamp is not finite";
+  [[nodiscard]] std::optional<Fault> malformed(const Frame& frame) const {
+    constexpr std::string_view kKind = "detections malformed";
+    if (!std::isfinite(frame.time)) return Fault{kKind, "a frame's time stamp is not finite"};
     const Camera& camera = scenario_.camera;
     for (const Detection& d : frame.detections) {
       if (!d.pixel.allFinite() || d.pixel.x() < 0.0 || d.pixel.y() < 0.0 ||
           d.pixel.x() > camera.width_px || d.pixel.y() > camera.height_px) {
-        return "detection at pixel " + detail::format_point(d.pixel) + " outside the " +
-               std::to_string(camera.width_px) + " x " + std::to_string(camera.height_px) +
-               " image";
+        return Fault{kKind, "detection at pixel " + detail::format_point(d.pixel) +
+                                " outside the " + std::to_string(camera.width_px) + " x " +
+                                std::to_string(camera.height_px) + " image"};
       }
       if (!(d.score >= 0.0 && d.score <= 1.0)) {
-        return "detection score " + detail::format_number(d.score) + " outside [0, 1]";
+        return Fault{kKind,
+                     "detection score " + detail::format_number(d.score) + " outside [0, 1]"};
       }
     }
     return std::nullopt;
@@ -394,7 +406,7 @@ class OnboardPlanner::Loop {
   /// fault holds the UAV (in survey()) or spoils the step (in a planner
   /// step); it is recorded when it starts or its reason changes.
   void poll() {
-    std::optional<std::string> fault = read_pose();
+    std::optional<Fault> fault = read_pose();
     const std::vector<Frame> frames = detector_.take_frames();
     for (const Frame& frame : frames) {
       if (fault) break;
@@ -424,7 +436,7 @@ class OnboardPlanner::Loop {
     }
   }
 
-  void set_fault(std::optional<std::string> fault) {
+  void set_fault(std::optional<Fault> fault) {
     if (!fault) {
       fault_.reset();
       fault_since_.reset();
@@ -432,14 +444,15 @@ class OnboardPlanner::Loop {
     }
     const double now = elapsed();
     if (!fault_since_) fault_since_ = now;
-    if (fault_ != fault) {
-      fault_ = fault;
-      add_fault(*fault);
+    if (!fault_ || fault_->kind != fault->kind) {
+      add_fault(fault->reason);
       // Hold where the UAV was last known to be.
       hold();
     }
+    fault_ = std::move(fault);
     if (now - *fault_since_ >= settings_.max_hold && record_.run.end_reason.empty()) {
-      record_.run.end_reason = "faults for " + seconds_text(now - *fault_since_) + ": " + *fault_;
+      record_.run.end_reason =
+          "faults for " + seconds_text(now - *fault_since_) + ": " + fault_->reason;
     }
   }
 
@@ -815,7 +828,7 @@ class OnboardPlanner::Loop {
   OnboardRecord record_;
   std::future<void> busy_;
   std::optional<Eigen::Vector3d> pose_now_;
-  std::optional<std::string> fault_;
+  std::optional<Fault> fault_;
   std::optional<double> fault_since_;
   std::size_t step_frames_ = 0;
   double start_ = 0.0;
