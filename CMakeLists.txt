@@ -7,6 +7,7 @@ project(abt
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
+include(cmake/abtInstall.cmake)
 
 # Everything that builds or installs more than the library defaults to on only
 # when abt is the project being built, so that a parent project that does
@@ -87,11 +88,16 @@ if(ABT_BUILD_POMDP_FILE AND EXISTS "${PROJECT_SOURCE_DIR}/models/pomdp_file/CMak
   add_subdirectory(models/pomdp_file)
 endif()
 
-# abt::sar needs Eigen, OctoMap, GeographicLib, yaml-cpp and nlohmann-json
-# (scripts/install-deps.sh installs them); ABT_BUILD_SAR=OFF leaves it out.
-option(ABT_BUILD_SAR "Build abt::sar, the UAV victim-search plugin" ON)
-if(ABT_BUILD_SAR AND EXISTS "${PROJECT_SOURCE_DIR}/models/sar/CMakeLists.txt")
-  add_subdirectory(models/sar)
+# The UAV victim search, in three parts (docs/ARCHITECTURE.md): abt::sar, the
+# model (Eigen, OctoMap, GeographicLib); abt::sar_flight, the flight layer
+# (yaml-cpp, nlohmann-json, Boost.Geometry); abt::sar_sim, the mission
+# simulator. scripts/install-deps.sh installs what they need;
+# ABT_BUILD_SAR=OFF leaves all three out.
+option(ABT_BUILD_SAR "Build abt::sar, the UAV victim-search plugin, its flight layer and simulator" ON)
+if(ABT_BUILD_SAR)
+  foreach(part IN ITEMS sar sar_flight sar_sim)
+    add_subdirectory(models/${part})
+  endforeach()
 endif()
 
 if(ABT_BUILD_BENCHMARKS AND EXISTS "${PROJECT_SOURCE_DIR}/benchmarks/CMakeLists.txt")
@@ -118,16 +124,9 @@ endif()
 # the ones that were installed.
 
 if(ABT_INSTALL)
-  install(DIRECTORY "${PROJECT_SOURCE_DIR}/include/abt"
-    DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}"
-    COMPONENT abt_development
-    FILES_MATCHING PATTERN "*.hpp")
-
-  install(TARGETS abt_core EXPORT abtCoreTargets)
-  install(EXPORT abtCoreTargets
-    NAMESPACE abt::
-    DESTINATION "${ABT_INSTALL_CMAKEDIR}"
-    COMPONENT abt_development)
+  abt_install_component(core STEM Core
+    TARGETS abt_core
+    INCLUDE_DIR "${PROJECT_SOURCE_DIR}/include")
 
   configure_package_config_file(
     "${PROJECT_SOURCE_DIR}/cmake/abtConfig.cmake.in"

@@ -39,7 +39,7 @@ target_link_libraries(abt_bench_problems
   PRIVATE abt::classic abt_warnings abt_sanitize)
 # The sar row is there when abt::sar is built (ABT_BUILD_SAR, on by default).
 if(TARGET abt::sar)
-  target_link_libraries(abt_bench_problems PRIVATE abt::sar)
+  target_link_libraries(abt_bench_problems PRIVATE abt::sar_flight)
   target_compile_definitions(abt_bench_problems PRIVATE ABT_BENCH_HAVE_SAR=1)
 else()
   target_compile_definitions(abt_bench_problems PRIVATE ABT_BENCH_HAVE_SAR=0)
@@ -69,7 +69,7 @@ if(TARGET abt::sar)
     micro/footprint_micro.cpp
     micro/occupancy_micro.cpp)
   target_link_libraries(abt-sar-micro PRIVATE
-    abt::sar benchmark::benchmark abt_warnings abt_sanitize)
+    abt::sar_flight benchmark::benchmark abt_warnings abt_sanitize)
 endif()
 
 # Loading problem files and the tabular model's step, when abt::pomdp_file is built.

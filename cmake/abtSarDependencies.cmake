@@ -1,19 +1,16 @@
-# The dependencies of abt::sar, found the same way in abt's own build and for
-# a consumer of the installed package (where this file is abtSarDependencies.cmake
-# beside abtSarTargets.cmake and is included by abtConfig.cmake).
-#
-# In the build, `abt_sar_find` is find_package(... REQUIRED); in the package it
-# is find_dependency, which marks the sar component as not found instead of
-# failing the consumer's configure. The caller defines abt_sar_find.
+# The dependencies of abt::sar (the model), found the same way in abt's own
+# build and for a consumer of the installed package (where this file is
+# abtSarFindDependencies.cmake, included by the generated
+# abtSarDependencies.cmake). The caller defines abt_find (cmake/abtInstall.cmake).
+# The model's headers need Eigen; GeographicLib and OctoMap stay in its
+# sources, but a static library's private dependencies are on its
+# consumers' link line.
 
 list(PREPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_LIST_DIR}")  # FindGeographicLib.cmake
 
-abt_sar_find(Eigen3 3.3 NO_MODULE)
-abt_sar_find(GeographicLib 1.49)
-abt_sar_find(yaml-cpp 0.6 CONFIG)
-abt_sar_find(nlohmann_json 3.2 CONFIG)
-abt_sar_find(octomap 1.9 CONFIG)
-abt_sar_find(Threads)  # the onboard loop's planner thread (onboard.cpp)
+abt_find(Eigen3 3.3 NO_MODULE)
+abt_find(GeographicLib 1.49)
+abt_find(octomap 1.9 CONFIG)
 
 # Debian's OctoMap (1.9) exports un-namespaced targets `octomap` and
 # `octomath` rather than octomap::octomap; other builds of OctoMap differ.
@@ -24,9 +21,6 @@ if(octomap_FOUND AND NOT TARGET octomap)
     "define the CMake target 'octomap' that Debian's liboctomap-dev exports. Install "
     "Debian's liboctomap-dev, or point octomap_DIR at an OctoMap whose config defines "
     "the targets 'octomap' and 'octomath'.")
-endif()
-if(yaml-cpp_FOUND AND NOT TARGET yaml-cpp AND TARGET yaml-cpp::yaml-cpp)
-  add_library(yaml-cpp ALIAS yaml-cpp::yaml-cpp)
 endif()
 
 list(POP_FRONT CMAKE_MODULE_PATH)

@@ -13,9 +13,12 @@ include(GoogleTest)
 #
 # One GoogleTest executable linked to gtest_main, the given libraries and
 # abt's private warning and sanitizer settings; each TEST in it becomes one
-# CTest test. Discovery runs when the tests run (PRE_TEST), so building does
-# not execute test binaries. Label long-running tests `slow`: `ctest -LE slow`
-# then skips them, and scripts/test.sh runs them all.
+# CTest test, named after the binary: abt_sar_flight_tests' Guard.Passes is
+# sar_flight.Guard.Passes. Discovery runs when the tests run (PRE_TEST), so
+# building does not execute test binaries. Give each binary its component's
+# label (core, classic, pomdp_file, sar, flight, simulator, onboard, ...), so
+# that `ctest -L core` runs one part; label long-running tests `slow` as well:
+# `ctest -LE slow` then skips them, and scripts/test.sh runs them all.
 function(abt_add_gtest)
   cmake_parse_arguments(PARSE_ARGV 0 arg "" "NAME" "SOURCES;LIBS;LABELS")
   if(arg_UNPARSED_ARGUMENTS)
@@ -32,7 +35,9 @@ function(abt_add_gtest)
   target_link_libraries(${arg_NAME} PRIVATE
     GTest::gtest_main ${arg_LIBS} abt_warnings abt_sanitize)
 
+  string(REGEX REPLACE "^abt_(.*)_tests$" "\\1" prefix "${arg_NAME}")
   gtest_discover_tests(${arg_NAME}
+    TEST_PREFIX "${prefix}."
     DISCOVERY_MODE PRE_TEST
     TEST_LIST ${arg_NAME}_TESTS)
 

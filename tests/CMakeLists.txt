@@ -3,7 +3,7 @@
 
 include("${PROJECT_SOURCE_DIR}/cmake/abtTesting.cmake")
 
-foreach(part IN ITEMS support core solver classic package compile_fail examples)
+foreach(part IN ITEMS support core quality classic package compile_fail examples architecture headers)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt")
     add_subdirectory(${part})
   endif()
@@ -14,5 +14,7 @@ if(TARGET abt::pomdp_file)
 endif()
 
 if(TARGET abt::sar)
-  add_subdirectory(sar)
+  foreach(part IN ITEMS sar sar_flight sar_sim sar_onboard)
+    add_subdirectory(${part})
+  endforeach()
 endif()

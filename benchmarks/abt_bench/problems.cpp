@@ -19,7 +19,7 @@
 #include "abt/pomdp_file/tabular_model.hpp"
 #endif
 #if ABT_BENCH_HAVE_SAR
-#include "abt/sar/scenario.hpp"
+#include "abt/sar/flight/scenario.hpp"
 #include "abt/sar/victim_search.hpp"
 #endif
 #include "abt/random.hpp"

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "abt/random.hpp"
-#include "abt/sar/scenario.hpp"
+#include "abt/sar/flight/scenario.hpp"
 #include "abt/sar/victim_search.hpp"
 
 namespace {

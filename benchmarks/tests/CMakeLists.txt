@@ -5,7 +5,8 @@
 abt_add_gtest(NAME abt_bench_tests
   SOURCES test_changes.cpp test_format.cpp test_options.cpp test_problems.cpp test_report.cpp
     test_stats.cpp
-  LIBS abt_bench_problems)
+  LIBS abt_bench_problems
+  LABELS bench)
 # test_changes.cpp writes its scratch files here and reads the shipped change
 # files from the source tree; test_problems.cpp reads the problem files of
 # tests/data/pomdp.
@@ -191,3 +192,9 @@ add_test(NAME abt_bench.cli.json_lines
 # The micro-benchmarks run (briefly), so that a crash in them is caught.
 add_test(NAME abt_bench.micro_smoke
   COMMAND abt-micro --benchmark_filter=BareStep --benchmark_min_time=0.01)
+
+# Every command-line test here runs abt-bench or a micro-benchmark.
+get_property(_abt_bench_tests DIRECTORY PROPERTY TESTS)
+if(_abt_bench_tests)
+  set_tests_properties(${_abt_bench_tests} PROPERTIES LABELS bench)
+endif()

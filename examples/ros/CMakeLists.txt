@@ -1,4 +1,4 @@
-# The ROS 1 binding of the onboard runtime (abt::sar's OnboardPlanner):
+# The ROS 1 binding of the flight controller (abt::sar_flight):
 #   abt-sar-node  the planner node between MAVROS and a person detector
 #   abt-sim-uav   the integration test's UAV and detector (SimulatedVehicle)
 # ROS is found the Debian way, through the pkg-config files of its -dev
@@ -29,7 +29,7 @@ if(_abt_ros_missing)
     add_test(NAME ros_integration
       COMMAND bash -c "echo 'SKIP: the ROS 1 packages were not found when abt was configured \
 (${_abt_ros_missing_text}); install them with scripts/install-deps.sh and configure again'; exit 77")
-    set_tests_properties(ros_integration PROPERTIES SKIP_RETURN_CODE 77 LABELS slow)
+    set_tests_properties(ros_integration PROPERTIES SKIP_RETURN_CODE 77 LABELS "ros;slow")
   endif()
   return()
 endif()
@@ -42,11 +42,11 @@ message(STATUS "examples/ros: ROS 1 found (roscpp ${ABT_ROS1_roscpp_VERSION})")
 find_package(Threads REQUIRED)
 
 add_executable(abt-sar-node abt_sar_node.cpp)
-target_link_libraries(abt-sar-node PRIVATE abt::sar PkgConfig::ABT_ROS1 Threads::Threads
+target_link_libraries(abt-sar-node PRIVATE abt::sar_flight PkgConfig::ABT_ROS1 Threads::Threads
                                            abt_warnings abt_sanitize)
 
 add_executable(abt-sim-uav sim_uav_node.cpp)
-target_link_libraries(abt-sim-uav PRIVATE abt::sar PkgConfig::ABT_ROS1 Threads::Threads
+target_link_libraries(abt-sim-uav PRIVATE abt::sar_sim PkgConfig::ABT_ROS1 Threads::Threads
                                           abt_warnings abt_sanitize)
 
 # The integration test: a real roscore, simulated time, both nodes, the
@@ -57,10 +57,10 @@ if(ABT_BUILD_TESTS)
   add_test(NAME ros_integration
     COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/test_integration.sh"
             "$<TARGET_FILE:abt-sar-node>" "$<TARGET_FILE:abt-sim-uav>"
-            "${CMAKE_CURRENT_SOURCE_DIR}/config/test_hybrid.yaml")
+            "${PROJECT_SOURCE_DIR}/models/sar_flight/onboard/test_hybrid.yaml")
   set_tests_properties(ros_integration PROPERTIES
     SKIP_RETURN_CODE 77
-    LABELS slow
+    LABELS "ros;slow"
     RUN_SERIAL TRUE
     TIMEOUT 300)
 endif()

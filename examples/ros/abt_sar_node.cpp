@@ -1,4 +1,4 @@
-// abt-sar-node: the onboard runtime of abt::sar (OnboardPlanner) as a ROS 1
+// abt-sar-node: the onboard runtime of abt::sar (FlightController) as a ROS 1
 // node between MAVROS and a person detector.
 //
 //   in:  ~pose_topic        (/mavros/local_position/pose, geometry_msgs/PoseStamped, ENU)
@@ -41,8 +41,8 @@
 #include <vector>
 
 #include "abt/sar/geodesy.hpp"
-#include "abt/sar/mission.hpp"
-#include "abt/sar/onboard.hpp"
+#include "abt/sar/flight/flight.hpp"
+#include "abt/sar/flight/onboard_config.hpp"
 #include "ros_messages.hpp"
 #include "ros_params.hpp"
 
@@ -78,11 +78,11 @@ struct Setup {
 Setup read_setup(const Params& params) {
   Setup s;
   s.config = abt_ros::read_config(params);
-  OnboardSettings& settings = s.config.settings;
+  ControllerSettings& settings = s.config.settings;
 
   if (const auto mode = params.text("mode")) {
     try {
-      settings.mission.mode = parse_flight_mode(*mode);
+      settings.flight.mode = parse_flight_mode(*mode);
     } catch (const std::exception& e) {
       Params::fail("mode", e.what());
     }
@@ -250,7 +250,7 @@ class RosClock final : public RuntimeClock {
 };
 
 /// Publishes the loop's events on /abt/status and /abt/victim and logs them.
-class RosObserver final : public OnboardObserver {
+class RosObserver final : public ControllerObserver {
  public:
   RosObserver(ros::NodeHandle& nh, const Scenario& scenario, FrameLink link)
       : status_(nh.advertise<abt_ros::String>("/abt/status", 100)),
@@ -309,8 +309,8 @@ class RosObserver final : public OnboardObserver {
   FrameLink link_;
 };
 
-void print_summary(const OnboardRecord& record, const RosSetpointSink& sink, bool interrupted) {
-  const RunRecord& run = record.run;
+void print_summary(const ControllerRecord& record, const RosSetpointSink& sink, bool interrupted) {
+  const FlightRecord& run = record.run;
   std::size_t clamped = 0;
   std::size_t held = 0;
   for (const SetpointRecord& s : record.setpoints) {
@@ -350,7 +350,7 @@ int main(int argc, char** argv) {
   const Params params(ros::NodeHandle("~"));
 
   Setup setup;
-  std::optional<OnboardPlanner> planner;
+  std::optional<FlightController> planner;
   std::optional<SetpointGuard> hold_guard;
   try {
     setup = read_setup(params);
@@ -366,7 +366,7 @@ int main(int argc, char** argv) {
   const Scenario& scenario = setup.config.scenario;
   ROS_INFO(
       "abt-sar-node: %s, %s mode, seed %llu, step deadline %lld ms, setpoints at %.1f Hz",
-      scenario.name.c_str(), std::string(to_string(setup.config.settings.mission.mode)).c_str(),
+      scenario.name.c_str(), std::string(to_string(setup.config.settings.flight.mode)).c_str(),
       static_cast<unsigned long long>(setup.config.seed),
       static_cast<long long>(setup.config.settings.step_deadline.count()), setup.setpoint_rate);
   ROS_INFO("MAVROS origin in the scenario frame: (%.2f, %.2f, %.2f) m; time: %s",
@@ -402,7 +402,7 @@ int main(int argc, char** argv) {
   spinner.start();
 
   int status = 0;
-  std::optional<OnboardRecord> record;
+  std::optional<ControllerRecord> record;
   try {
     record = planner->run(pose, detector, sink, clock, stop.get_token(), &observer);
   } catch (const std::exception& e) {

@@ -26,7 +26,7 @@
 #include <Eigen/Core>
 
 #include "abt/sar/detail/format.hpp"
-#include "abt/sar/onboard.hpp"
+#include "abt/sar/flight/onboard_config.hpp"
 #include "ros_messages.hpp"
 
 namespace abt_ros {

@@ -34,8 +34,8 @@
 #include <thread>
 #include <vector>
 
-#include "abt/sar/onboard.hpp"
-#include "abt/sar/sim_vehicle.hpp"
+#include "abt/sar/flight/onboard_config.hpp"
+#include "abt/sar/sim/vehicle.hpp"
 #include "ros_messages.hpp"
 #include "ros_params.hpp"
 
@@ -66,8 +66,13 @@ __attribute__((format(printf, 1, 2))) void say(const char* format, ...) {
   std::fflush(stdout);
 }
 
+/// s: the simulation step of the autopilot and the wind (the mission
+/// simulator's default).
+constexpr double kControlPeriod = 0.1;
+
 struct Setup {
   OnboardConfig config;
+  SimScenario world;  // the configuration's scenario with its world section
   FrameLink link;
   std::string site = "L1";  // where the victim lies
   Eigen::Vector2d victim = Eigen::Vector2d::Zero();
@@ -86,7 +91,8 @@ struct Setup {
 Setup read_setup(const Params& params) {
   Setup s;
   s.config = abt_ros::read_config(params);
-  const Scenario& scenario = s.config.scenario;
+  s.world = with_world(s.config.scenario);
+  const SimScenario& scenario = s.world;
   if (const auto site = params.text("site")) s.site = *site;
   s.expect = params.text("expect").value_or(s.site);
   try {
@@ -308,15 +314,17 @@ int main(int argc, char** argv) {
   std::optional<SimulatedVehicle> vehicle;
   try {
     setup = read_setup(params);
-    const MissionSettings& mission = setup.config.settings.mission;
-    vehicle.emplace(setup.config.scenario, mission.detector, mission.autopilot, setup.victim,
-                    setup.seed, mission.control_period);
+    const FlightSettings& flight = setup.config.settings.flight;
+    AutopilotSettings autopilot;
+    autopilot.acceptance_radius = flight.acceptance_radius;
+    vehicle.emplace(setup.world, flight.detector, autopilot, setup.victim, setup.seed,
+                    kControlPeriod);
   } catch (const std::exception& e) {
     ROS_FATAL("%s", e.what());
     return 1;
   }
-  const Scenario& scenario = setup.config.scenario;
-  const double dt = std::min(setup.config.settings.mission.control_period, 1.0 / setup.pose_rate);
+  const SimScenario& scenario = setup.world;
+  const double dt = std::min(kControlPeriod, 1.0 / setup.pose_rate);
 
   // Latched: a node that starts later still gets the current time.
   const ros::Publisher clock = nh.advertise<abt_ros::Clock>("/clock", 10, /*latch=*/true);

@@ -23,13 +23,13 @@
 #include <string>
 #include <vector>
 
-#include "abt/sar/evaluation.hpp"
-#include "abt/sar/lawnmower.hpp"
-#include "abt/sar/mission.hpp"
-#include "abt/sar/onboard.hpp"
-#include "abt/sar/report.hpp"
-#include "abt/sar/scenario.hpp"
-#include "abt/sar/sim_vehicle.hpp"
+#include "abt/sar/sim/evaluation.hpp"
+#include "abt/sar/flight/lawnmower.hpp"
+#include "abt/sar/sim/mission.hpp"
+#include "abt/sar/flight/onboard_config.hpp"
+#include "abt/sar/sim/report.hpp"
+#include "abt/sar/flight/scenario.hpp"
+#include "abt/sar/sim/vehicle.hpp"
 #include "abt_bench/format.hpp"
 #include "abt_bench/progress.hpp"
 
@@ -66,8 +66,8 @@ struct Options {
   std::optional<std::uint64_t> onboard_seed;
 };
 
-Scenario load(const Options& o) {
-  Scenario scenario = o.scenario.empty() ? default_scenario() : load_scenario(o.scenario);
+SimScenario load(const Options& o) {
+  SimScenario scenario = o.scenario.empty() ? default_sim_scenario() : load_sim_scenario(o.scenario);
   if (o.threshold) {
     if (!(*o.threshold > scenario.settings.zeta_min && *o.threshold <= 1.0)) {
       throw UsageError("--threshold " + abt::bench::format_number(*o.threshold) +
@@ -113,7 +113,7 @@ std::vector<FlightMode> modes_of(const Options& o) {
 }
 
 /// A site name of the scenario, "random", or "x,y" in local metres.
-std::optional<Eigen::Vector2d> victim_at(const Scenario& scenario, const std::string& site) {
+std::optional<Eigen::Vector2d> victim_at(const SimScenario& scenario, const std::string& site) {
   const auto comma = site.find(',');
   if (comma != std::string::npos) {
     try {
@@ -156,7 +156,7 @@ std::string fmt(double v, int decimals) {
 }
 
 int run_command(const Options& o) {
-  Scenario scenario = load(o);
+  SimScenario scenario = load(o);
   MissionSettings settings = mission_settings(o, scenario);
   const std::vector<FlightMode> modes = modes_of(o);
   if (modes.size() != 1)
@@ -215,7 +215,7 @@ int run_command(const Options& o) {
 }
 
 int evaluate_command(const Options& o) {
-  Scenario scenario = load(o);
+  SimScenario scenario = load(o);
   const MissionSettings settings = mission_settings(o, scenario);
   EvaluationPlan plan;
   plan.modes = modes_of(o);
@@ -276,7 +276,7 @@ int evaluate_command(const Options& o) {
 }
 
 int plan_command(const Options& o) {
-  Scenario scenario = load(o);
+  SimScenario scenario = load(o);
   (void)detector_for(o, scenario);
   const std::vector<Eigen::Vector3d> waypoints = survey_lawnmower(scenario);
   fs::path path = o.out;
@@ -305,24 +305,30 @@ int onboard_command(const Options& o) {
       o.config.empty() ? default_onboard_config() : load_onboard_config(o.config);
   if (!o.modes.empty()) {
     if (o.modes.size() != 1) throw UsageError("onboard flies one mode: give --mode once");
-    config.settings.mission.mode = parse_flight_mode(o.modes.front());
+    config.settings.flight.mode = parse_flight_mode(o.modes.front());
   }
   const std::uint64_t seed = o.onboard_seed.value_or(config.seed);
-  const Scenario& scenario = config.scenario;
+  // The scenario's world section, for the simulated vehicle.
+  const SimScenario scenario = with_world(config.scenario);
   const std::string site = o.sites.empty() ? "L1" : o.sites.front();
   const std::optional<Eigen::Vector2d> victim = site == kRandomSite
                                                     ? std::optional(random_victim(scenario, seed))
                                                     : victim_at(scenario, site);
-  const MissionSettings& mission = config.settings.mission;
-  SimulatedVehicle vehicle(scenario, mission.detector, mission.autopilot, victim, seed);
-  OnboardPlanner planner(scenario, config.settings, seed);
-  OnboardRecord record = planner.run(vehicle, vehicle, vehicle, vehicle);
-  RunRecord& run = record.run;
+  const FlightSettings& flight = config.settings.flight;
+  AutopilotSettings autopilot;
+  autopilot.acceptance_radius = flight.acceptance_radius;
+  SimulatedVehicle vehicle(scenario, flight.detector, autopilot, victim, seed);
+  FlightController planner(config.scenario, config.settings, seed);
+  // As a binding without a waypoint mission flies it: the survey as setpoints.
+  ControllerRecord record = planner.run(vehicle, vehicle, vehicle, vehicle);
+  RunRecord run;
+  static_cast<FlightRecord&>(run) = std::move(record.run);
   run.site = site;
   run.seed = seed;
   run.victim = victim;
   run.mean_wind = vehicle.world().mean_wind_speed();
   run.distance = vehicle.autopilot().distance_flown();
+  score_reports(run, scenario.world.match_radius);
 
   const fs::path dir = o.out;
   make_dir(dir);

@@ -9,6 +9,7 @@ abt_add_gtest(NAME abt_classic_tests
     tag_test.cpp
     rocksample_test.cpp
     changes_test.cpp
-  LIBS abt::classic)
+  LIBS abt::classic
+  LABELS classic)
 # The conformance battery lives in tests/support/.
 target_include_directories(abt_classic_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/..")

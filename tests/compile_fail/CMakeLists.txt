@@ -23,11 +23,11 @@ function(abt_add_compile_fail name source define regex)
     COMMAND ${_abt_syntax_check} "${src}")
   set_tests_properties(compile_fail.${name} PROPERTIES
     PASS_REGULAR_EXPRESSION "${regex}"
-    LABELS compile_fail)
+    LABELS "core;compile_fail")
   add_test(NAME compile_fail.${name}.control
     COMMAND ${_abt_syntax_check} -D${define} "${src}")
   set_tests_properties(compile_fail.${name}.control PROPERTIES
-    LABELS compile_fail)
+    LABELS "core;compile_fail")
 endfunction()
 
 abt_add_compile_fail(missing_step missing_step.cpp ABT_WITH_STEP

@@ -68,3 +68,9 @@ if(TARGET abt-embed)
   set_tests_properties(examples.embed.unknown_option PROPERTIES
     PASS_REGULAR_EXPRESSION "abt-embed: unknown option \"--speed\"")
 endif()
+
+# Every test here runs an example program.
+get_property(_abt_example_tests DIRECTORY PROPERTY TESTS)
+if(_abt_example_tests)
+  set_tests_properties(${_abt_example_tests} PROPERTIES LABELS examples)
+endif()

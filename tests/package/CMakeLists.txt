@@ -51,8 +51,11 @@ if(TARGET abt::pomdp_file)
   set(_abt_expect_pomdp_file ON)
 endif()
 set(_abt_expect_sar OFF)
+set(_abt_pkg_run consumer)
 if(TARGET abt::sar)
   set(_abt_expect_sar ON)
+  # The SAR model has a consumer of its own (linked with abt::sar alone).
+  set(_abt_pkg_run sh -c "./consumer && ./sar_model_consumer")
 endif()
 
 if(ABT_INSTALL)
@@ -84,7 +87,7 @@ if(ABT_INSTALL)
         "-DABT_EXPECT_CLASSIC=${_abt_expect_classic}"
         "-DABT_EXPECT_POMDP_FILE=${_abt_expect_pomdp_file}"
         "-DABT_EXPECT_SAR=${_abt_expect_sar}"
-      --test-command consumer)
+      --test-command ${_abt_pkg_run})
   set_tests_properties(package.find_package PROPERTIES
     FIXTURES_REQUIRED abt_package_installed
     LABELS package
@@ -105,7 +108,7 @@ add_test(NAME package.add_subdirectory
       "-DABT_EXPECT_CLASSIC=${_abt_expect_classic}"
       "-DABT_EXPECT_POMDP_FILE=${_abt_expect_pomdp_file}"
       "-DABT_EXPECT_SAR=${_abt_expect_sar}"
-    --test-command consumer)
+    --test-command ${_abt_pkg_run})
 set_tests_properties(package.add_subdirectory PROPERTIES
   LABELS package
   TIMEOUT 600)

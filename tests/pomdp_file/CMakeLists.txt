@@ -10,7 +10,8 @@ abt_add_gtest(NAME abt_pomdp_file_tests
     pomdpx_test.cpp
     round_trip_test.cpp
     file_text_test.cpp
-  LIBS abt::pomdp_file GTest::gmock)
+  LIBS abt::pomdp_file GTest::gmock
+  LABELS pomdp_file)
 target_include_directories(abt_pomdp_file_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/..")
 target_compile_definitions(abt_pomdp_file_tests PRIVATE
   ABT_POMDP_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data/pomdp")

@@ -13,7 +13,7 @@
 #include <Eigen/Geometry>
 
 #include "abt/errors.hpp"
-#include "sar_test_support.hpp"
+#include "sar/sar_test_support.hpp"
 
 namespace {
 

@@ -18,10 +18,10 @@
 #include "abt/random.hpp"
 #include "abt/sar/footprint_map.hpp"
 #include "abt/sar/occupancy.hpp"
-#include "abt/sar/scenario.hpp"
+#include "abt/sar/flight/scenario.hpp"
 #include "abt/sar/victim_search.hpp"
 #include "abt/solver.hpp"
-#include "sar_test_support.hpp"
+#include "sar/sar_test_support.hpp"
 
 namespace {
 

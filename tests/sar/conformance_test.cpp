@@ -3,7 +3,7 @@
 // an inspection of one footprint that may hold no victim (hybrid).
 #include "support/conformance.hpp"
 
-#include "abt/sar/scenario.hpp"
+#include "abt/sar/flight/scenario.hpp"
 #include "abt/sar/victim_search.hpp"
 
 namespace abt::test {

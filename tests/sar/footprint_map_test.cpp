@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "abt/sar/camera.hpp"
-#include "sar_test_support.hpp"
+#include "sar/sar_test_support.hpp"
 
 namespace {
 

@@ -10,7 +10,7 @@
 #include <numbers>
 #include <string>
 
-#include "sar_test_support.hpp"
+#include "sar/sar_test_support.hpp"
 
 namespace {
 

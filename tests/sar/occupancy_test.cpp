@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "sar_test_support.hpp"
+#include "sar/sar_test_support.hpp"
 
 namespace {
 

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "abt/errors.hpp"
-#include "abt/sar/scenario.hpp"
+#include "abt/sar/flight/scenario.hpp"
 #include "abt/solver.hpp"
 
 namespace {

@@ -1,9 +1,10 @@
 #pragma once
-/// The SAR half of the package checks: the paper's field trial from abt::sar
-/// (its built-in scenario, so the YAML, GeographicLib and OctoMap parts are
-/// all linked), planned for a few hundred episodes from the start corner;
-/// then the onboard loop against the simulated UAV for three planner steps
-/// (its planner thread linked too).
+/// The SAR flight layer and simulator in the package checks: the paper's
+/// field trial from abt::sar_flight's built-in scenario (so the YAML,
+/// GeographicLib and OctoMap parts are all linked), planned for a few
+/// hundred episodes from the start corner; then the flight controller,
+/// onboard, against abt::sar_sim's simulated UAV for three planner steps (its
+/// planner thread linked too). The model alone: sar_model_check.hpp.
 
 #include <cstdio>
 #include <optional>
@@ -11,9 +12,10 @@
 #include <string>
 
 #include "abt/abt.hpp"
-#include "abt/sar/onboard.hpp"
-#include "abt/sar/scenario.hpp"
-#include "abt/sar/sim_vehicle.hpp"
+#include "abt/sar/flight/onboard_config.hpp"
+#include "abt/sar/flight/scenario.hpp"
+#include "abt/sar/sim/scenario.hpp"
+#include "abt/sar/sim/vehicle.hpp"
 #include "abt/sar/victim_search.hpp"
 
 namespace sar_check {
@@ -40,7 +42,7 @@ inline int run_search_check() {
 }
 
 /// Stops the loop after three planner steps.
-class ThreeSteps final : public abt::sar::OnboardObserver {
+class ThreeSteps final : public abt::sar::ControllerObserver {
  public:
   explicit ThreeSteps(std::stop_source& stop) : stop_(stop) {}
   void on_step(const abt::sar::StepRecord&) override {
@@ -54,17 +56,17 @@ class ThreeSteps final : public abt::sar::OnboardObserver {
 
 inline int run_onboard_check() {
   abt::sar::OnboardConfig config = abt::sar::default_onboard_config();
-  config.settings.mission.mode = abt::sar::FlightMode::offboard;
-  config.settings.mission.planner.boot_episodes = 300;
-  config.settings.mission.planner.step_episodes = 50;
-  config.settings.mission.planner.particles = 100;
-  const abt::sar::MissionSettings& mission = config.settings.mission;
-  abt::sar::SimulatedVehicle vehicle(config.scenario, mission.detector, mission.autopilot,
+  config.settings.flight.mode = abt::sar::FlightMode::offboard;
+  config.settings.flight.planner.boot_episodes = 300;
+  config.settings.flight.planner.step_episodes = 50;
+  config.settings.flight.planner.particles = 100;
+  abt::sar::SimulatedVehicle vehicle(abt::sar::with_world(config.scenario),
+                                     config.settings.flight.detector, abt::sar::AutopilotSettings{},
                                      std::nullopt, 1);
-  abt::sar::OnboardPlanner planner(config.scenario, config.settings, 1);
+  abt::sar::FlightController planner(config.scenario, config.settings, 1);
   std::stop_source stop;
   ThreeSteps observer(stop);
-  const abt::sar::OnboardRecord record =
+  const abt::sar::ControllerRecord record =
       planner.run(vehicle, vehicle, vehicle, vehicle, stop.get_token(), &observer);
   if (record.run.steps.size() != 3 || record.run.end_reason != "stopped") {
     std::printf("sar: the onboard loop flew %zu steps and ended \"%s\"\n", record.run.steps.size(),

@@ -1,0 +1,76 @@
+#pragma once
+/// A search scenario: the survey area, the camera, the planner's constants,
+/// the obstacles, the victim prior and the survey pattern, read from one YAML
+/// file (the format is documented in
+/// models/sar_flight/scenarios/paper_field_trial.yaml, which is also the
+/// built-in default: the paper's field trial at SERF). The file's `world`
+/// section describes the simulated world; this reader leaves it to the
+/// simulator's (abt/sar/sim/scenario.hpp).
+///
+/// Every value is checked when the file is read; a bad one is reported with
+/// the file, the line and the key, for example
+///     trial.yaml:14:10: planner.z_min: must be below planner.z_max (16), got 18
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "abt/sar/camera.hpp"
+#include "abt/sar/geodesy.hpp"
+#include "abt/sar/occupancy.hpp"
+#include "abt/sar/victim_search.hpp"
+
+namespace abt::sar {
+
+/// The lawnmower survey of mission mode (Tab. survey_params_rgb).
+struct SurveyPattern {
+  double altitude = 16.0;  ///< m above ground
+  double speed = 2.0;      ///< m/s
+  double overlap = 0.3;    ///< overlap of neighbouring legs, in [0, 1)
+};
+
+struct Scenario {
+  std::string name;
+  std::string source;                 ///< the file read, or "<built-in>"
+  std::vector<GeoPoint> corners;      ///< the survey polygon, WGS84; the first anchors the frame
+  LocalFrame frame{GeoPoint{}};       ///< ENU at corners[0]
+  std::vector<Eigen::Vector2d> area;  ///< the survey polygon in the local frame (m)
+  GeoPoint home;                      ///< take-off position (p_u0)
+  Eigen::Vector3d start = Eigen::Vector3d::Zero();  ///< where the planner starts, local (m)
+  Camera camera = Camera::rgb();
+  SearchSettings settings;
+  double footprint_cell = 0.5;         ///< footprint map cell (m)
+  Scene scene;                         ///< obstacle shapes
+  std::filesystem::path octomap_file;  ///< an OctoMap file used instead of `scene`, if set
+  OccupancyMap occupancy;              ///< built from `scene` or read from `octomap_file`
+  VictimPrior prior;
+  SurveyPattern survey;
+};
+
+/// Reads and checks a scenario file. Relative paths inside it (a `.plan`, an
+/// OctoMap file) are taken relative to the file's folder. Throws
+/// abt::InvalidArgument naming the file, line and key for anything malformed,
+/// out of range or unknown.
+[[nodiscard]] Scenario load_scenario(const std::filesystem::path& path);
+
+/// The same from text; `source` names it in messages and `base` resolves
+/// relative paths.
+[[nodiscard]] Scenario parse_scenario(std::string_view yaml, std::string_view source,
+                                      const std::filesystem::path& base = {});
+
+/// The paper's field trial (models/sar_flight/scenarios/paper_field_trial.yaml,
+/// compiled in).
+[[nodiscard]] Scenario default_scenario();
+
+/// The shipped default scenario's YAML text.
+[[nodiscard]] std::string_view default_scenario_yaml();
+
+/// The planner's problem for a scenario: the victim prior over the whole
+/// area (or as the scenario says) and the UAV at the scenario's start, with
+/// a fresh footprint map of `footprint_cell`.
+[[nodiscard]] SearchProblem make_problem(const Scenario& scenario);
+
+}  // namespace abt::sar

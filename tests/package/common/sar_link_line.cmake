@@ -1,0 +1,37 @@
+# abt_check_sar_link_line(): fails the consumer's configure when the SAR
+# model's link line (abt::sar and what it links, transitively) names a
+# package the model does not need: yaml-cpp and nlohmann-json belong to the
+# flight layer and the simulator. What is left (Eigen for the headers;
+# GeographicLib and OctoMap, private to the model's sources but on a static
+# library's link line) is printed.
+function(abt_check_sar_link_line)
+  set(pending abt::sar)
+  set(seen "")
+  while(pending)
+    list(POP_FRONT pending target)
+    if(target IN_LIST seen)
+      continue()
+    endif()
+    list(APPEND seen ${target})
+    if(NOT TARGET ${target})
+      continue()
+    endif()
+    get_target_property(links ${target} INTERFACE_LINK_LIBRARIES)
+    if(NOT links)
+      continue()
+    endif()
+    foreach(link IN LISTS links)
+      string(REGEX REPLACE "^\\$<LINK_ONLY:(.*)>$" "\\1" link "${link}")
+      string(REGEX REPLACE "^\\$<BUILD_INTERFACE:.*>$" "" link "${link}")
+      if(link)
+        list(APPEND pending ${link})
+      endif()
+    endforeach()
+  endwhile()
+  foreach(target IN LISTS seen)
+    if(target MATCHES "yaml|nlohmann|sar_flight|sar_sim")
+      message(FATAL_ERROR "abt::sar's link line names ${target}: ${seen}")
+    endif()
+  endforeach()
+  message(STATUS "abt::sar links: ${seen}")
+endfunction()

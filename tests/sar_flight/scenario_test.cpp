@@ -1,0 +1,196 @@
+// Scenario files: the shipped default is the paper's trial, and every bad
+// value is rejected with the file, line and key.
+#include "abt/sar/flight/scenario.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+
+#include "abt/errors.hpp"
+
+namespace {
+
+using abt::sar::parse_scenario;
+
+std::string shipped_yaml() {
+  std::ifstream in(std::filesystem::path(ABT_SAR_FLIGHT_DIR) / "scenarios" / "paper_field_trial.yaml");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+/// The shipped file with one line replaced (the line must be unique).
+std::string with_line(const std::string& old_line, const std::string& new_line) {
+  std::string yaml = shipped_yaml();
+  const std::size_t at = yaml.find(old_line);
+  EXPECT_NE(at, std::string::npos) << old_line;
+  EXPECT_EQ(yaml.find(old_line, at + 1), std::string::npos) << old_line << " is not unique";
+  return yaml.replace(at, old_line.size(), new_line);
+}
+
+/// The message of the InvalidArgument that parsing `yaml` throws.
+std::string error_of(const std::string& yaml) {
+  try {
+    (void)parse_scenario(yaml, "trial.yaml");
+  } catch (const abt::InvalidArgument& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "the scenario was accepted";
+  return {};
+}
+
+TEST(Scenario, DefaultIsThePapersFieldTrial) {
+  const abt::sar::Scenario s = abt::sar::default_scenario();
+  EXPECT_EQ(s.source, "<built-in>");
+  ASSERT_EQ(s.corners.size(), 4U);
+  EXPECT_DOUBLE_EQ(s.corners[0].latitude_deg, -27.3892765);
+  EXPECT_DOUBLE_EQ(s.corners[2].longitude_deg, 152.8730164);
+  EXPECT_NEAR(s.area[2].x(), 24.15, 0.01);
+  EXPECT_NEAR(s.area[2].y(), 62.35, 0.01);
+  EXPECT_DOUBLE_EQ(s.home.altitude_m, 20.0);
+  EXPECT_EQ(s.camera.sensor_width_mm, 2.06);
+  EXPECT_EQ(s.settings.z_min, 5.25);
+  EXPECT_EQ(s.settings.z_max, 16.0);
+  EXPECT_EQ(s.settings.climb_step, 2.0);
+  EXPECT_EQ(s.settings.overlap, 0.4);
+  EXPECT_EQ(s.settings.threshold, 0.85);
+  EXPECT_EQ(s.settings.zeta_min, 0.10);
+  EXPECT_EQ(s.settings.discount, 0.95);
+  EXPECT_EQ(s.settings.time_step, 4.0);
+  EXPECT_EQ(s.settings.max_time, 600.0);
+  EXPECT_EQ(s.settings.confidence_reading, abt::sar::ConfidenceReading::decreasing);
+  EXPECT_EQ(s.settings.reward.crash, -50.0);
+  EXPECT_EQ(s.settings.reward.overlap, -5.0);
+  EXPECT_EQ(s.survey.altitude, 16.0);
+  EXPECT_EQ(s.survey.speed, 2.0);
+  EXPECT_EQ(s.survey.overlap, 0.3);
+  EXPECT_EQ(s.start, Eigen::Vector3d(0, 0, 16));
+  EXPECT_EQ(s.prior.kind, abt::sar::VictimPrior::Kind::area);
+  ASSERT_EQ(s.scene.cylinders.size(), 1U);
+  EXPECT_EQ(s.scene.cylinders[0].name, "tree");
+  ASSERT_EQ(s.scene.boxes.size(), 1U);
+  EXPECT_TRUE(s.occupancy.collides({12.0, 44.0, 2.0}, 0.1));
+  EXPECT_FALSE(s.occupancy.collides({5.0, 5.0, 10.0}, 0.35));
+}
+
+TEST(Scenario, BuiltInTextIsTheShippedFile) {
+  EXPECT_EQ(abt::sar::default_scenario_yaml(), shipped_yaml());
+  const abt::sar::Scenario file =
+      abt::sar::load_scenario(std::filesystem::path(ABT_SAR_FLIGHT_DIR) / "scenarios" / "paper_field_trial.yaml");
+  EXPECT_EQ(file.area, abt::sar::default_scenario().area);
+}
+
+TEST(Scenario, ReadsTheSurveyFromAQGroundControlPlan) {
+  const std::string yaml = R"(
+survey:
+  plan: paper_survey.plan
+)";
+  const abt::sar::Scenario s = parse_scenario(yaml, "plan.yaml", ABT_SAR_TEST_DATA);
+  ASSERT_EQ(s.corners.size(), 4U);
+  EXPECT_NEAR(s.area[2].y(), 62.35, 0.01);
+  EXPECT_TRUE(s.occupancy.empty());
+  EXPECT_EQ(s.settings.z_max, 16.0);  // defaults where the file is silent
+}
+
+TEST(Scenario, ThermalPresetAndAdjustedCamera) {
+  abt::sar::Scenario s = parse_scenario(with_line("camera: rgb", "camera: thermal"), "t.yaml");
+  EXPECT_EQ(s.camera.focal_length_mm, abt::sar::Camera::thermal().focal_length_mm);
+  s = parse_scenario(with_line("camera: rgb", "camera: {preset: rgb, pitch_deg: 10}"), "t.yaml");
+  EXPECT_EQ(s.camera.pitch_deg, 10.0);
+  EXPECT_EQ(s.camera.sensor_width_mm, 2.06);
+}
+
+TEST(Scenario, RejectsNegativeAltitude) {
+  const std::string what =
+      error_of(with_line("start: {x: 0, y: 0, z: 16}", "start: {x: 0, y: 0, z: -1}"));
+  EXPECT_NE(what.find("trial.yaml:"), std::string::npos) << what;
+  EXPECT_NE(what.find("start"), std::string::npos) << what;
+  EXPECT_NE(what.find("-1"), std::string::npos) << what;
+  const std::string home = error_of(with_line("alt: 20}", "alt: -3}"));
+  EXPECT_NE(home.find("home.alt"), std::string::npos) << home;
+}
+
+TEST(Scenario, RejectsZMinNotBelowZMax) {
+  const std::string what = error_of(with_line("  z_min: 5.25 ", "  z_min: 18   "));
+  EXPECT_NE(what.find("trial.yaml:"), std::string::npos) << what;
+  EXPECT_NE(what.find("planner.z_min"), std::string::npos) << what;
+}
+
+TEST(Scenario, RejectsOverlapOutsideTheUnitInterval) {
+  for (const char* bad : {"1.0", "-0.1", "1.5"}) {
+    const std::string what =
+        error_of(with_line("  overlap: 0.4 ", std::string("  overlap: ") + bad + " "));
+    EXPECT_NE(what.find("planner.overlap: must be in [0, 1)"), std::string::npos) << what;
+  }
+  const std::string survey = error_of(with_line("  overlap: 0.3", "  overlap: 1"));
+  EXPECT_NE(survey.find("survey.overlap"), std::string::npos) << survey;
+}
+
+TEST(Scenario, RejectsAnUnknownKeyWithItsLine) {
+  const std::string what = error_of(with_line("  climb_step: 2 ", "  climb_stp: 2  "));
+  EXPECT_NE(what.find("planner.climb_stp: unknown key"), std::string::npos) << what;
+  // The line of the key in the shipped file.
+  const std::string yaml = shipped_yaml();
+  const std::size_t line = 1 + static_cast<std::size_t>(std::count(
+                                   yaml.begin(), yaml.begin() + yaml.find("  climb_step"), '\n'));
+  EXPECT_NE(what.find("trial.yaml:" + std::to_string(line) + ":"), std::string::npos) << what;
+  const std::string top = error_of(shipped_yaml() + "\nvictims: []\n");
+  EXPECT_NE(top.find("victims: unknown key"), std::string::npos) << top;
+}
+
+TEST(Scenario, RejectsMalformedYaml) {
+  const std::string what = error_of("survey: {corners: [\n");
+  EXPECT_NE(what.find("trial.yaml:"), std::string::npos) << what;
+  EXPECT_NE(what.find("not valid YAML"), std::string::npos) << what;
+  EXPECT_NE(error_of("- just\n- a list\n").find("mapping"), std::string::npos);
+  EXPECT_NE(error_of("name: x\n").find("survey"), std::string::npos);
+}
+
+TEST(Scenario, RejectsBadValuesByKey) {
+  struct Case {
+    const char* old_line;
+    const char* new_line;
+    const char* expect;
+  };
+  const Case cases[] = {
+      {"camera: rgb", "camera: sonar", "unknown camera preset 'sonar'"},
+      {"camera: rgb", "camera: {preset: rgb, focal_length_mm: 0}", "camera.focal_length_mm"},
+      {"  discount: 0.95 ", "  discount: 1.5  ", "planner.discount"},
+      {"  time_step: 4  ", "  time_step: abc", "planner.time_step: must be a number"},
+      {"  confidence_reading: decreasing", "  confidence_reading: upward", "upward"},
+      {"  crash: -50", "  crash: .nan", "reward.crash: must be finite"},
+      {"radius: 2.5,", "radius: 0,", "obstacles.cylinders[0].radius: must be positive"},
+      {"max: [16.8, 21.5, 1.5]", "max: [14.0, 21.5, 1.5]", "obstacles.boxes[0].max"},
+      {"  kind: area ", "  kind: footprint ", "footprint_at"},
+      {"  absent_probability: 0", "  absent_probability: 1", "victim_prior.absent_probability"},
+      {"start: {x: 0, y: 0, z: 16}", "start: {x: -10, y: 0, z: 16}", "outside the survey area"},
+      {"{lat: -27.3887138, lon: 152.8727722}", "{lat: -97.0, lon: 152.8727722}",
+       "survey.corners[3].lat"},
+  };
+  for (const Case& c : cases) {
+    const std::string what = error_of(with_line(c.old_line, c.new_line));
+    EXPECT_NE(what.find(c.expect), std::string::npos) << c.new_line << " -> " << what;
+    EXPECT_EQ(what.rfind("trial.yaml", 0), 0U) << what;
+  }
+}
+
+TEST(Scenario, MissingFilesAreNamed) {
+  try {
+    (void)abt::sar::load_scenario("/nonexistent/scenario.yaml");
+    FAIL();
+  } catch (const abt::InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/scenario.yaml"), std::string::npos);
+  }
+  const std::string plan = error_of("survey: {plan: missing.plan}\n");
+  EXPECT_NE(plan.find("missing.plan"), std::string::npos) << plan;
+  const std::string octomap = error_of(
+      "survey: {corners: [{lat: 0, lon: 0}, {lat: 0, lon: 0.001}, {lat: 0.001, lon: 0}]}\n"
+      "obstacles: {octomap: nowhere.bt}\n");
+  EXPECT_NE(octomap.find("nowhere.bt"), std::string::npos) << octomap;
+}
+
+}  // namespace

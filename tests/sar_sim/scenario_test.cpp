@@ -1,0 +1,103 @@
+// The simulator's scenario (abt/sar/sim/scenario.hpp): the shipped file's
+// world section, and its errors at file, line and key; the flight layer's
+// reader, which leaves the section to this one, is tested in
+// tests/sar_flight/scenario_test.cpp.
+#include "abt/sar/sim/scenario.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "abt/errors.hpp"
+
+namespace {
+
+std::string shipped_yaml() {
+  std::ifstream in(std::filesystem::path(ABT_SAR_FLIGHT_DIR) / "scenarios" /
+                   "paper_field_trial.yaml");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+/// The shipped file with one line replaced (the line must be unique).
+std::string with_line(const std::string& old_line, const std::string& new_line) {
+  std::string yaml = shipped_yaml();
+  const std::size_t at = yaml.find(old_line);
+  EXPECT_NE(at, std::string::npos) << old_line;
+  EXPECT_EQ(yaml.find(old_line, at + 1), std::string::npos) << old_line << " is not unique";
+  return yaml.replace(at, old_line.size(), new_line);
+}
+
+/// The message of the InvalidArgument that reading `yaml` throws.
+std::string error_of(const std::string& yaml) {
+  try {
+    (void)abt::sar::parse_sim_scenario(yaml, "trial.yaml");
+  } catch (const abt::InvalidArgument& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "the scenario was accepted";
+  return {};
+}
+
+TEST(SimScenario, ReadsTheShippedWorld) {
+  const abt::sar::SimScenario s = abt::sar::default_sim_scenario();
+  // The simulated world: the victim sites, the car as a look-alike, the wind
+  // of the trials (6 to 24 km/h).
+  EXPECT_EQ(s.world.site("L1").position, Eigen::Vector2d(20.0, 8.0));
+  EXPECT_EQ(s.world.site("L2").position, Eigen::Vector2d(9.0, 45.0));
+  ASSERT_EQ(s.world.look_alikes.size(), 1U);
+  EXPECT_EQ(s.world.look_alikes[0].name, "car");
+  EXPECT_NEAR(s.world.wind.min_speed * 3.6, 6.0, 0.02);
+  EXPECT_NEAR(s.world.wind.max_speed * 3.6, 24.0, 0.02);
+  EXPECT_EQ(s.world.match_radius, 3.0);
+  // The flight layer's part is the flight layer's reading.
+  EXPECT_EQ(s.area, abt::sar::default_scenario().area);
+}
+
+TEST(SimScenario, WithWorldKeepsTheGivenScenario) {
+  abt::sar::Scenario flight = abt::sar::default_scenario();
+  flight.camera = abt::sar::Camera::thermal();
+  const abt::sar::SimScenario s = abt::sar::with_world(flight);
+  EXPECT_EQ(s.camera.name, abt::sar::Camera::thermal().name);
+  EXPECT_EQ(s.world.site("L2").position, Eigen::Vector2d(9.0, 45.0));
+}
+
+TEST(SimScenario, RejectsBadWorldValuesByKey) {
+  struct Case {
+    const char* old_line;
+    const char* new_line;
+    const char* expect;
+  };
+  const Case cases[] = {
+      {"{name: L2, position: [9.0, 45.0]}", "{name: L2, position: [9.0, 90.0]}",
+       "world.sites: L2 at (9, 90) is outside the survey area"},
+      {"{name: L2, position: [9.0, 45.0]}", "{name: L1, position: [9.0, 45.0]}",
+       "world.sites[1].name: the site 'L1' is listed twice"},
+      {"{name: L2, position: [9.0, 45.0]}", "{name: L2, where: [9.0, 45.0]}",
+       "world.sites[1].where: unknown key"},
+      {"radius: 2.4}", "radius: -2.4}", "world.look_alikes[0].radius: must be positive"},
+      {"  match_radius: 3.0 ", "  match_radius: 0   ", "world.match_radius: must be positive"},
+      {"wind: {min_speed: 1.67, max_speed: 6.67,", "wind: {min_speed: 9, max_speed: 6.67,",
+       "world.wind.max_speed: must be >= min_speed (9)"},
+      {"gnss: {horizontal_sd: 0.6,", "gnss: {horizontal_sd: -1,",
+       "world.gnss.horizontal_sd: must be >= 0"},
+  };
+  for (const Case& c : cases) {
+    const std::string what = error_of(with_line(c.old_line, c.new_line));
+    EXPECT_NE(what.find(c.expect), std::string::npos) << c.new_line << " -> " << what;
+    EXPECT_EQ(what.rfind("trial.yaml", 0), 0U) << what;
+  }
+}
+
+TEST(SimScenario, TheFlightReaderLeavesTheWorldAlone) {
+  // A broken world section is the simulator's to refuse, not the flight layer's.
+  const std::string yaml = with_line("  match_radius: 3.0 ", "  match_radius: 0   ");
+  EXPECT_NO_THROW((void)abt::sar::parse_scenario(yaml, "trial.yaml"));
+  EXPECT_NE(error_of(yaml).find("world.match_radius: must be positive"), std::string::npos);
+}
+
+}  // namespace
