@@ -142,7 +142,7 @@ TEST(DetectorProfile, YamlErrorsNameLineColumnAndKey) {
             "test.yaml:1:1: missing key 'look_alike'");
   EXPECT_EQ(parse_error("- a list\n"),
             "test.yaml: a detector profile must be a YAML mapping of keys to values (see "
-            "models/sar/detectors/rgb.yaml)");
+            "models/sar_flight/detectors/rgb.yaml)");
   const std::string unknown = parse_error(minimal_profile() + "frame_rte: 5\n");
   EXPECT_EQ(unknown.rfind("test.yaml:9:1: frame_rte: unknown key (known here: name, camera,", 0),
             0u)

@@ -115,13 +115,15 @@ TEST(SetpointGuard, PullsAPointInANonConvexNotchToTheNearestInsidePoint) {
   SetpointGuard guard(u, 5.0, 16.0, 0.5);
   const SetpointGuard::Result r = guard.apply({12.0, 25.0, 10.0});
   EXPECT_EQ(r.action, SetpointGuard::Action::clamped);
-  EXPECT_NEAR(r.setpoint.x(), 9.5, 1e-6);
-  EXPECT_NEAR(r.setpoint.y(), 25.0, 1e-6);
+  // Boost.Geometry's buffer places the shrunk edges to about a micrometre.
+  constexpr double kBuffer = 1e-5;
+  EXPECT_NEAR(r.setpoint.x(), 9.5, kBuffer);
+  EXPECT_NEAR(r.setpoint.y(), 25.0, kBuffer);
   EXPECT_TRUE(guard.admits(r.setpoint));
   // Below the notch: up against the base's top edge, less the margin.
   const SetpointGuard::Result below = guard.apply({15.0, 12.0, 10.0});
-  EXPECT_NEAR(below.setpoint.x(), 15.0, 1e-6);
-  EXPECT_NEAR(below.setpoint.y(), 9.5, 1e-6);
+  EXPECT_NEAR(below.setpoint.x(), 15.0, kBuffer);
+  EXPECT_NEAR(below.setpoint.y(), 9.5, kBuffer);
   // Every point of a grid over and around the U lands inside the limits,
   // and a point already inside stays where it is.
   for (double x = -5.0; x <= 35.0; x += 0.7) {
@@ -129,7 +131,9 @@ TEST(SetpointGuard, PullsAPointInANonConvexNotchToTheNearestInsidePoint) {
       const Eigen::Vector3d wanted(x, y, 10.0);
       const Eigen::Vector3d sent = guard.limit(wanted);
       EXPECT_TRUE(guard.admits(sent)) << x << ", " << y << " -> " << sent.transpose();
-      if (guard.admits(wanted)) EXPECT_EQ(sent, wanted);
+      if (guard.admits(wanted)) {
+        EXPECT_EQ(sent, wanted);
+      }
     }
   }
   EXPECT_TRUE(guard.admits({guard.anchor().x(), guard.anchor().y(), 10.0}));

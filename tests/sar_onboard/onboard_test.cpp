@@ -193,6 +193,8 @@ class FreezingPose final : public abt::sar::PoseSource {
     if (v_.now() < from_) last_ = v_.latest_pose();
     return last_;
   }
+  /// The pose it froze at.
+  [[nodiscard]] const std::optional<PoseReading>& last() const { return last_; }
 
  private:
   SimulatedVehicle& v_;
@@ -212,13 +214,16 @@ TEST(OnboardFaults, AStalePoseHoldsTheLastKnownPositionThenEndsTheRun) {
   EXPECT_EQ(record.faults.size(), 1U) << record.faults.back().reason;
   EXPECT_EQ(record.run.end_reason.rfind("faults for 10", 0), 0U) << record.run.end_reason;
   // After the fault, every setpoint is the hold at the last pose seen.
-  const Eigen::Vector3d last_seen = record.run.path.back().position;
+  ASSERT_TRUE(pose.last().has_value());
+  const Eigen::Vector3d last_seen = pose.last()->position;
   const double fault_time = record.faults.front().time;
   bool any = false;
   for (const abt::sar::SetpointRecord& sp : record.setpoints) {
     if (sp.time < fault_time) continue;
     any = true;
-    EXPECT_LT((sp.wanted - last_seen).norm(), 1e-9) << "at " << sp.time;
+    // (A planner step's hover starts from the pose pulled inside the guard's
+    // margin, so it may lie up to the margin from the pose itself.)
+    EXPECT_LT((sp.wanted - last_seen).norm(), s.guard_margin + 1e-9) << "at " << sp.time;
   }
   EXPECT_TRUE(any);
   expect_inside_limits(record);

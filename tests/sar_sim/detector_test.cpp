@@ -18,6 +18,7 @@
 #include "abt/sar/camera.hpp"
 #include "abt/sar/flight/scenario.hpp"
 #include "abt/sar/image.hpp"
+#include "abt/sar/sim/scenario.hpp"
 #include "abt/sar/sim/world.hpp"
 #include "sar/sar_test_support.hpp"
 

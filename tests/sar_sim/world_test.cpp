@@ -14,6 +14,7 @@
 
 #include "abt/errors.hpp"
 #include "abt/sar/flight/scenario.hpp"
+#include "abt/sar/sim/scenario.hpp"
 #include "sar/sar_test_support.hpp"
 
 namespace {

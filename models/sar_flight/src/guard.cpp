@@ -122,16 +122,21 @@ bool SetpointGuard::admits(const Eigen::Vector3d& p) const {
 
 Eigen::Vector2d SetpointGuard::into_area(const Eigen::Vector2d& p) const {
   if (inside(p)) return p;
-  // The nearest point of the region's boundary (outer rings and holes).
+  // The nearest point of the region's boundary (outer rings and holes), and
+  // the direction of the edge it lies on.
   Eigen::Vector2d nearest = anchor_;
+  Eigen::Vector2d along = Eigen::Vector2d::UnitX();
   double best = std::numeric_limits<double>::infinity();
   const auto visit = [&](const auto& ring) {
     for (std::size_t i = 0; i + 1 < ring.size(); ++i) {
-      const Eigen::Vector2d q = closest_on_segment(p, to_eigen(ring[i]), to_eigen(ring[i + 1]));
+      const Eigen::Vector2d a = to_eigen(ring[i]);
+      const Eigen::Vector2d b = to_eigen(ring[i + 1]);
+      const Eigen::Vector2d q = closest_on_segment(p, a, b);
       const double d = (q - p).squaredNorm();
-      if (d < best) {
+      if (d < best && (b - a).squaredNorm() > 0.0) {
         best = d;
         nearest = q;
+        along = (b - a).normalized();
       }
     }
   };
@@ -140,12 +145,15 @@ Eigen::Vector2d SetpointGuard::into_area(const Eigen::Vector2d& p) const {
     for (const auto& hole : piece.inners()) visit(hole);
   }
   if (inside(nearest)) return nearest;
-  // Rounding may leave the projection a hair outside: go on a little in the
-  // direction from p, which leads into the region.
-  const Eigen::Vector2d inward = (nearest - p).normalized();
+  // Rounding may leave the projection (or a point on an edge) a hair
+  // outside: step off the edge, to whichever side is inside, a little
+  // further each time.
+  const Eigen::Vector2d normal(-along.y(), along.x());
   for (double step = 1e-9; step < 1e-2; step *= 10.0) {
-    const Eigen::Vector2d q = nearest + step * inward;
-    if (inside(q)) return q;
+    for (const double side : {1.0, -1.0}) {
+      const Eigen::Vector2d q = nearest + side * step * normal;
+      if (inside(q)) return q;
+    }
   }
   return anchor_;
 }
