@@ -118,16 +118,9 @@ endif()
 # the ones that were installed.
 
 if(ABT_INSTALL)
-  install(DIRECTORY "${PROJECT_SOURCE_DIR}/include/abt"
-    DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}"
-    COMPONENT abt_development
-    FILES_MATCHING PATTERN "*.hpp")
-
-  install(TARGETS abt_core EXPORT abtCoreTargets)
-  install(EXPORT abtCoreTargets
-    NAMESPACE abt::
-    DESTINATION "${ABT_INSTALL_CMAKEDIR}"
-    COMPONENT abt_development)
+  include(cmake/abtInstall.cmake)
+  abt_install_component(TARGET abt_core EXPORT abtCoreTargets
+    HEADERS "${PROJECT_SOURCE_DIR}/include")
 
   configure_package_config_file(
     "${PROJECT_SOURCE_DIR}/cmake/abtConfig.cmake.in"

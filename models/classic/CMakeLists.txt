@@ -9,20 +9,7 @@ target_include_directories(abt_classic INTERFACE
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 
 if(ABT_INSTALL)
-  # The top level sets ABT_INSTALL_CMAKEDIR (a packager may move it); the
-  # fallback keeps this file usable on its own.
-  if(NOT ABT_INSTALL_CMAKEDIR)
-    set(ABT_INSTALL_CMAKEDIR "${CMAKE_INSTALL_LIBDIR}/cmake/abt")
-  endif()
-
-  install(DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}/include/abt"
-    DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}"
-    COMPONENT abt_development
-    FILES_MATCHING PATTERN "*.hpp")
-
-  install(TARGETS abt_classic EXPORT abtClassicTargets)
-  install(EXPORT abtClassicTargets
-    NAMESPACE abt::
-    DESTINATION "${ABT_INSTALL_CMAKEDIR}"
-    COMPONENT abt_development)
+  include("${PROJECT_SOURCE_DIR}/cmake/abtInstall.cmake")
+  abt_install_component(TARGET abt_classic EXPORT abtClassicTargets
+    HEADERS "${CMAKE_CURRENT_SOURCE_DIR}/include")
 endif()

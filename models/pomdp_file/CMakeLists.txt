@@ -31,16 +31,9 @@ if(ABT_INSTALL)
   if(NOT ABT_INSTALL_CMAKEDIR)
     set(ABT_INSTALL_CMAKEDIR "${CMAKE_INSTALL_LIBDIR}/cmake/abt")
   endif()
-  install(DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}/include/abt"
-    DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}"
-    COMPONENT abt_development
-    FILES_MATCHING PATTERN "*.hpp")
-  install(TARGETS abt_pomdp_file EXPORT abtPomdpFileTargets
-    ARCHIVE DESTINATION "${CMAKE_INSTALL_LIBDIR}" COMPONENT abt_development)
-  install(EXPORT abtPomdpFileTargets
-    NAMESPACE abt::
-    DESTINATION "${ABT_INSTALL_CMAKEDIR}"
-    COMPONENT abt_development)
+  include("${PROJECT_SOURCE_DIR}/cmake/abtInstall.cmake")
+  abt_install_component(TARGET abt_pomdp_file EXPORT abtPomdpFileTargets
+    HEADERS "${CMAKE_CURRENT_SOURCE_DIR}/include")
   # A static library's private dependencies are the consumer's link
   # dependencies: the same finds, where a missing package marks only this
   # component as not found (abtConfig.cmake reads abt_pomdp_file_FOUND).
