@@ -76,6 +76,13 @@ if(ABT_BUILD_TESTS)
   include(cmake/abtTesting.cmake)
 endif()
 
+# abt::support (src/): what the programs and abt::sar's reports share
+# (formatting, tables, the progress bar, JSON lines, SVG). Before models/,
+# since abt::sar links it.
+if(EXISTS "${PROJECT_SOURCE_DIR}/src/CMakeLists.txt")
+  add_subdirectory(src)
+endif()
+
 if(EXISTS "${PROJECT_SOURCE_DIR}/models/classic/CMakeLists.txt")
   add_subdirectory(models/classic)
 endif()

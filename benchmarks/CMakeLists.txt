@@ -11,20 +11,19 @@ if(NOT TARGET abt::classic)
 endif()
 
 # ---- abt_bench_support: the pieces a test can link ---------------------------
-# Statistics, number and table formatting, the command line, the change-file
-# reader, the JSON record, the progress bar. No model in it.
+# Statistics, the command line, the change-file reader, the JSON record. No
+# model in it. Number and table formatting, the progress bar and the JSON
+# lines writer are abt::support's (src/), which the other programs share.
 
 add_library(abt_bench_support STATIC
   abt_bench/changes.cpp
-  abt_bench/format.cpp
   abt_bench/options.cpp
-  abt_bench/progress.cpp
   abt_bench/report.cpp
   abt_bench/stats.cpp
   abt_bench/version.cpp)
 target_include_directories(abt_bench_support PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(abt_bench_support
-  PUBLIC abt::core nlohmann_json::nlohmann_json
+  PUBLIC abt::core abt::support nlohmann_json::nlohmann_json
   PRIVATE CLI11::CLI11 abt_warnings abt_sanitize)
 # Only version.cpp sees the version and build type, so that changing them
 # recompiles one file.

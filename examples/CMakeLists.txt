@@ -1,6 +1,6 @@
 add_subdirectory(quickstart)
 add_subdirectory(embed)
-if(TARGET abt::sar AND TARGET abt_bench_support)
+if(TARGET abt::sar)
   add_subdirectory(sar-mission)
 endif()
 # The ROS 1 binding: only where Debian's ROS packages are found (examples/ros).

@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
+#include "abt/support/progress.hpp"
 #include "abt_bench/options.hpp"
 #include "abt_bench/problems.hpp"
-#include "abt_bench/progress.hpp"
 
 int main(int argc, char** argv) {
   using namespace abt::bench;
@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
     return parsed.exit_code;
   }
   BenchConfig& config = *parsed.config;
-  config.progress = config.progress && stderr_is_terminal();
+  config.progress = config.progress && abt::support::stderr_is_terminal();
   try {
     return run_benchmark(config, std::cout, std::cerr);
   } catch (const UsageError& e) {

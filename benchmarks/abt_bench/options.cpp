@@ -10,10 +10,15 @@
 #include <filesystem>
 #include <sstream>
 
-#include "abt_bench/format.hpp"
+#include "abt/support/format.hpp"
 #include "abt_bench/version.hpp"
 
 namespace abt::bench {
+
+using support::Align;
+using support::format_count;
+using support::format_number;
+using support::Table;
 
 namespace {
 

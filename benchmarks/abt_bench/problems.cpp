@@ -23,12 +23,17 @@
 #include "abt/sar/victim_search.hpp"
 #endif
 #include "abt/random.hpp"
-#include "abt_bench/format.hpp"
-#include "abt_bench/progress.hpp"
+#include "abt/support/format.hpp"
+#include "abt/support/json_lines.hpp"
+#include "abt/support/progress.hpp"
 #include "abt_bench/report.hpp"
 #include "abt_bench/version.hpp"
 
 namespace abt::bench {
+
+using support::format_count;
+using support::format_fixed;
+using support::format_number;
 
 namespace {
 
@@ -475,19 +480,18 @@ int run_benchmark(const BenchConfig& config, std::ostream& out, std::ostream& er
   }
 
   std::ofstream json;
-  if (!config.json_path.empty()) json = open_for_append(config.json_path);
+  if (!config.json_path.empty()) json = open_json_file(config.json_path);
+  support::JsonLines records(json);
 
   std::vector<RunFigures> runs;
   runs.reserve(config.runs);
   {
-    ProgressBar progress(err, config.runs, config.progress);
+    support::ProgressBar progress(err, config.runs, config.progress);
     for (std::size_t i = 0; i < config.runs; ++i) {
       const std::uint64_t seed = derive_seed(config.seed, i);
       RunFigures figures = figures_of(runner.run(seed), i, seed);
       figures.max_rss_bytes = peak_rss_bytes();
-      if (json.is_open()) {
-        write_json_line(json, run_record(config, settings, figures, model.facts));
-      }
+      if (json.is_open()) records.write(run_record(config, settings, figures, model.facts));
       runs.push_back(figures);
       progress.update(i + 1);
     }
@@ -512,7 +516,7 @@ int run_benchmark(const BenchConfig& config, std::ostream& out, std::ostream& er
   out << render_summary(header, summarize_runs(runs, config.clock));
   if (changes) out << '\n' << render_changes(summarize_changes(runs, steps), config.clock);
   if (json.is_open()) {
-    out << "\n" << runs.size() << (runs.size() == 1 ? " JSON line" : " JSON lines")
+    out << "\n" << records.lines() << (records.lines() == 1 ? " JSON line" : " JSON lines")
         << " appended to " << config.json_path << '\n';
   }
   return 0;

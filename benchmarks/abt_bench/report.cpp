@@ -1,15 +1,13 @@
 #include "abt_bench/report.hpp"
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
-#include <cstring>
 #include <ctime>
 #include <limits>
-#include <stdexcept>
 #include <vector>
 
-#include "abt_bench/format.hpp"
+#include "abt/support/format.hpp"
+#include "abt/support/json_lines.hpp"
 #include "abt_bench/version.hpp"
 
 #if defined(__unix__) || defined(__APPLE__)
@@ -17,6 +15,15 @@
 #endif
 
 namespace abt::bench {
+
+using support::Align;
+using support::format_bytes;
+using support::format_count;
+using support::format_fixed;
+using support::format_mean_se;
+using support::format_number;
+using support::format_rate;
+using support::Table;
 
 namespace {
 
@@ -437,21 +444,12 @@ nlohmann::json run_record(const BenchConfig& config, const Settings& settings,
   };
 }
 
-std::ofstream open_for_append(const std::string& path) {
-  errno = 0;
-  std::ofstream out(path, std::ios::out | std::ios::app);
-  if (!out) {
-    const int error = errno;
-    throw UsageError("--json '" + path + "' cannot be opened for appending" +
-                     (error != 0 ? std::string(": ") + std::strerror(error) : std::string()));
+std::ofstream open_json_file(const std::string& path) {
+  try {
+    return support::open_for_append(path);
+  } catch (const support::OutputError& e) {
+    throw UsageError("--json " + std::string(e.what()));
   }
-  return out;
-}
-
-void write_json_line(std::ostream& out, const nlohmann::json& record) {
-  out << record.dump() << '\n';
-  out.flush();
-  if (!out) throw std::runtime_error("writing the JSON record failed");
 }
 
 std::uint64_t peak_rss_bytes() {

@@ -1,6 +1,6 @@
 #pragma once
 /// The figures of a benchmark: per run (from abt::EpisodeResult), over all runs
-/// (`BenchSummary`), as a printed table and as one JSON line per run.
+/// (`BenchSummary`), as a printed table and as one JSON record per run.
 ///
 /// Times come from abt::StepRecord, which times planning and the belief update
 /// together; "planning time" below means both. Rates divide totals by totals
@@ -153,13 +153,10 @@ struct ChangeStepSummary {
                                         const RunFigures& figures,
                                         const nlohmann::json& model = nullptr);
 
-/// Opens `path` for appending (created when missing); throws UsageError naming
-/// the file and the reason when it cannot be written.
-[[nodiscard]] std::ofstream open_for_append(const std::string& path);
-
-/// Writes `record` as one line and flushes, so that a run's line survives an
-/// interrupted benchmark. Throws std::runtime_error when the write fails.
-void write_json_line(std::ostream& out, const nlohmann::json& record);
+/// Opens the --json file `path` for appending (created when missing); throws
+/// UsageError naming the option, the file and the reason when it cannot be
+/// written. The records go in with abt::support::JsonLines, one a line.
+[[nodiscard]] std::ofstream open_json_file(const std::string& path);
 
 /// The peak resident set size of this process so far (getrusage ru_maxrss), in
 /// bytes; 0 where the platform does not report it.

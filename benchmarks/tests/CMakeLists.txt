@@ -1,10 +1,10 @@
 # Tests of abt-bench: unit tests of its support library and problem table, and
-# tests of the program's command line.
+# tests of the program's command line. The formatting and the progress bar it
+# uses are abt::support's, tested in tests/support/.
 
 # abt_add_gtest comes from cmake/abtTesting.cmake (the top level includes it).
 abt_add_gtest(NAME abt_bench_tests
-  SOURCES test_changes.cpp test_format.cpp test_options.cpp test_problems.cpp test_report.cpp
-    test_stats.cpp
+  SOURCES test_changes.cpp test_options.cpp test_problems.cpp test_report.cpp test_stats.cpp
   LIBS abt_bench_problems)
 # test_changes.cpp writes its scratch files here and reads the shipped change
 # files from the source tree; test_problems.cpp reads the problem files of

@@ -3,12 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
 
-#include "abt_bench/format.hpp"
+#include "abt/support/json_lines.hpp"
 
 namespace {
 
@@ -177,7 +176,7 @@ TEST(BenchReport, JsonRecordHoldsSeedOptionsVersionAndFigures) {
   EXPECT_TRUE(j.at("model").is_null());
 
   std::ostringstream line;
-  write_json_line(line, j);
+  abt::support::JsonLines(line).write(j);
   const std::string text = line.str();
   EXPECT_EQ(text.find('\n'), text.size() - 1);
   EXPECT_EQ(nlohmann::json::parse(text), j);
@@ -197,33 +196,14 @@ TEST(BenchReport, JsonRecordNamesTheModelFile) {
   EXPECT_EQ(j.at("model"), model);
 }
 
-TEST(BenchReport, JsonFileIsAppendedTo) {
-  const std::string path = ::testing::TempDir() + "abt_bench_report_test.jsonl";
-  std::remove(path.c_str());
-  {
-    std::ofstream out = open_for_append(path);
-    write_json_line(out, nlohmann::json{{"n", 1}});
-    write_json_line(out, nlohmann::json{{"n", 2}});
-  }
-  {
-    std::ofstream out = open_for_append(path);
-    write_json_line(out, nlohmann::json{{"n", 3}});
-  }
-  std::ifstream in(path);
-  std::vector<std::string> lines;
-  for (std::string line; std::getline(in, line);) lines.push_back(line);
-  ASSERT_EQ(lines.size(), 3u);
-  EXPECT_EQ(nlohmann::json::parse(lines[2]).at("n"), 3);
-  std::remove(path.c_str());
-}
-
 TEST(BenchReport, UnwritableJsonFileIsAUsageError) {
   try {
-    (void)open_for_append("/nonexistent-abt-dir/out.jsonl");
+    (void)open_json_file("/nonexistent-abt-dir/out.jsonl");
     FAIL() << "no exception";
   } catch (const UsageError& e) {
-    EXPECT_NE(std::string(e.what()).find("'/nonexistent-abt-dir/out.jsonl' cannot be opened"),
-              std::string::npos)
+    EXPECT_EQ(std::string(e.what()).rfind(
+                  "--json '/nonexistent-abt-dir/out.jsonl' cannot be opened for appending: ", 0),
+              0u)
         << e.what();
   }
 }

@@ -1,6 +1,7 @@
 # sar-mission: the mission simulator's command line (run, evaluate, plan).
-# It uses abt_bench_support for the progress bar and CLI11 for the options.
+# It uses abt::support for the progress bar and the numbers it prints, and
+# CLI11 for the options.
 find_package(CLI11 CONFIG REQUIRED)
 add_executable(sar-mission main.cpp)
-target_link_libraries(sar-mission PRIVATE abt::sar abt_bench_support CLI11::CLI11
+target_link_libraries(sar-mission PRIVATE abt::sar abt::support CLI11::CLI11
                                           abt_warnings abt_sanitize)

@@ -30,8 +30,8 @@
 #include "abt/sar/report.hpp"
 #include "abt/sar/scenario.hpp"
 #include "abt/sar/sim_vehicle.hpp"
-#include "abt_bench/format.hpp"
-#include "abt_bench/progress.hpp"
+#include "abt/support/format.hpp"
+#include "abt/support/progress.hpp"
 
 namespace fs = std::filesystem;
 using namespace abt::sar;
@@ -70,9 +70,9 @@ Scenario load(const Options& o) {
   Scenario scenario = o.scenario.empty() ? default_scenario() : load_scenario(o.scenario);
   if (o.threshold) {
     if (!(*o.threshold > scenario.settings.zeta_min && *o.threshold <= 1.0)) {
-      throw UsageError("--threshold " + abt::bench::format_number(*o.threshold) +
+      throw UsageError("--threshold " + abt::support::format_number(*o.threshold) +
                        ": must be above planner.zeta_min (" +
-                       abt::bench::format_number(scenario.settings.zeta_min) + ") and at most 1");
+                       abt::support::format_number(scenario.settings.zeta_min) + ") and at most 1");
     }
     scenario.settings.threshold = *o.threshold;
   }
@@ -151,9 +151,8 @@ void make_dir(const fs::path& dir) {
   if (ec) throw std::runtime_error(dir.string() + ": cannot create the folder: " + ec.message());
 }
 
-std::string fmt(double v, int decimals) {
-  return std::isfinite(v) ? abt::bench::format_fixed(v, decimals) : "-";
-}
+/// A figure of the printed summary; "-" for one that is not finite (none).
+std::string fmt(double v, int decimals) { return abt::support::format_finite(v, decimals); }
 
 int run_command(const Options& o) {
   Scenario scenario = load(o);
@@ -224,7 +223,8 @@ int evaluate_command(const Options& o) {
   plan.seed = o.seed;
   plan.threads = o.threads;
   const std::size_t total = plan.modes.size() * plan.sites.size() * plan.runs;
-  abt::bench::ProgressBar bar(std::cerr, total, !o.no_progress && abt::bench::stderr_is_terminal());
+  abt::support::ProgressBar bar(std::cerr, total,
+                               !o.no_progress && abt::support::stderr_is_terminal());
   const auto started = std::chrono::steady_clock::now();
   const Evaluation result =
       evaluate(scenario, settings, plan, [&](std::size_t done, std::size_t) { bar.update(done); });

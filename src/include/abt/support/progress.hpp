@@ -1,16 +1,18 @@
 #pragma once
-/// A progress bar on stderr, redrawn after each run, for long benchmarks.
+/// A progress bar on stderr, redrawn after each run, for long benchmarks and
+/// evaluations (abt-bench, sar-mission evaluate).
 ///
-/// It is drawn only when stderr is a terminal, so redirected output and logs
-/// stay clean, and it is redrawn between runs only: nothing runs beside the
-/// solver while it plans (a drawing thread would add to the CPU time counted).
+/// The caller draws it only when stderr is a terminal (stderr_is_terminal), so
+/// that redirected output and logs stay clean, and it is redrawn when the
+/// caller says a run finished: no thread of its own runs beside the solver
+/// while it plans (a drawing thread would add to the CPU time counted).
 
 #include <chrono>
 #include <cstddef>
 #include <ostream>
 #include <string>
 
-namespace abt::bench {
+namespace abt::support {
 
 /// "[#########.....................]  3/10 runs  12.3 s elapsed  about 28.7 s left"
 [[nodiscard]] std::string progress_line(std::size_t done, std::size_t total,
@@ -40,4 +42,4 @@ class ProgressBar {
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 
-}  // namespace abt::bench
+}  // namespace abt::support

@@ -1,8 +1,11 @@
 #pragma once
-/// Plain-text output: number formatting and an aligned table.
+/// Plain-text output: number formatting and an aligned table, shared by
+/// abt-bench, sar-mission and abt::sar's reports.
 ///
-/// Everything here returns strings, so the report can be tested without a
-/// terminal. Widths count UTF-8 code points, not bytes, so that "±" lines up.
+/// Everything here returns strings, so that a report can be tested without a
+/// terminal. Numbers are written with std::to_chars, not printf, so that they
+/// read the same whatever locale the program using abt has set. Widths count
+/// UTF-8 code points, not bytes, so that "±" lines up.
 
 #include <cstddef>
 #include <cstdint>
@@ -10,10 +13,16 @@
 #include <string_view>
 #include <vector>
 
-namespace abt::bench {
+namespace abt::support {
 
-/// `value` with `decimals` digits after the point; "n/a" for NaN, "inf"/"-inf".
+/// `value` with `decimals` digits after the point, correctly rounded; "n/a"
+/// for NaN, "inf"/"-inf". A value that rounds to zero is "0.00", never
+/// "-0.00".
 [[nodiscard]] std::string format_fixed(double value, int decimals);
+
+/// `value` as format_fixed writes it, or `missing` when it is not finite: a
+/// table's or a file's own mark for "no figure" ("-", or "" in a CSV field).
+[[nodiscard]] std::string format_finite(double value, int decimals, std::string_view missing = "-");
 
 /// A setting as the user would type it: up to six significant digits, no
 /// trailing zeros ("10", "0.5", "1e-06"); "n/a" for NaN.
@@ -38,7 +47,8 @@ namespace abt::bench {
 enum class Align { left, right };
 
 /// A table of strings rendered with aligned columns, two spaces apart, and a
-/// dashed rule under the header (omitted when every header is empty).
+/// dashed rule under the header (omitted when every header is empty); the
+/// same table renders as Markdown too (abt/support/markdown.hpp).
 class Table {
  public:
   struct Column {
@@ -52,6 +62,9 @@ class Table {
   void add_row(std::vector<std::string> cells);
 
   [[nodiscard]] std::size_t rows() const { return rows_.size(); }
+  [[nodiscard]] const std::vector<Column>& columns() const { return columns_; }
+  /// The cells of row `i` (< rows()), one per column.
+  [[nodiscard]] const std::vector<std::string>& row(std::size_t i) const { return rows_.at(i); }
 
   /// The table, one line per row, each ending in '\n', no trailing spaces.
   [[nodiscard]] std::string render() const;
@@ -61,4 +74,4 @@ class Table {
   std::vector<std::vector<std::string>> rows_;
 };
 
-}  // namespace abt::bench
+}  // namespace abt::support

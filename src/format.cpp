@@ -1,29 +1,51 @@
-#include "abt_bench/format.hpp"
+#include "abt/support/format.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
-#include <cstdio>
+#include <iterator>
+#include <limits>
+#include <system_error>
 
 #include "abt/errors.hpp"
 
-namespace abt::bench {
+namespace abt::support {
+
+namespace {
+
+/// The text std::to_chars writes for `value` in `format` with `precision`.
+std::string chars_of(double value, std::chars_format format, int precision) {
+  // Enough for the largest double in fixed notation and its digits after the point.
+  char buffer[std::numeric_limits<double>::max_exponent10 + 64];
+  const auto [end, error] =
+      std::to_chars(std::begin(buffer), std::end(buffer), value, format, precision);
+  if (error != std::errc{}) {
+    detail::raise<InvalidArgument>("abt::support: " + std::to_string(precision) +
+                                   " digits do not fit a number's text");
+  }
+  return std::string(std::begin(buffer), end);
+}
+
+}  // namespace
 
 std::string format_fixed(double value, int decimals) {
   if (std::isnan(value)) return "n/a";
   if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, value);
-  std::string text = buffer;
-  // Do not print "-0.00" for a value that rounds to zero.
+  std::string text = chars_of(value, std::chars_format::fixed, decimals);
+  // A negative value that rounds to zero keeps its sign in to_chars; a table
+  // should not show it.
   if (text.front() == '-' && text.find_first_not_of("-0.") == std::string::npos) text.erase(0, 1);
   return text;
 }
 
+std::string format_finite(double value, int decimals, std::string_view missing) {
+  return std::isfinite(value) ? format_fixed(value, decimals) : std::string(missing);
+}
+
 std::string format_number(double value) {
   if (std::isnan(value)) return "n/a";
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%g", value);
-  return buffer;
+  // Six significant digits, as printf's %g writes them.
+  return chars_of(value, std::chars_format::general, 6);
 }
 
 std::string format_count(std::uint64_t value) {
@@ -72,12 +94,12 @@ std::size_t display_width(std::string_view text) {
 }
 
 Table::Table(std::vector<Column> columns) : columns_(std::move(columns)) {
-  if (columns_.empty()) detail::raise<InvalidArgument>("abt::bench::Table: no columns");
+  if (columns_.empty()) detail::raise<InvalidArgument>("abt::support::Table: no columns");
 }
 
 void Table::add_row(std::vector<std::string> cells) {
   if (cells.size() != columns_.size()) {
-    detail::raise<InvalidArgument>("abt::bench::Table::add_row: " + std::to_string(cells.size()) +
+    detail::raise<InvalidArgument>("abt::support::Table::add_row: " + std::to_string(cells.size()) +
                                    " cells for " + std::to_string(columns_.size()) + " columns");
   }
   rows_.push_back(std::move(cells));
@@ -120,4 +142,4 @@ std::string Table::render() const {
   return out;
 }
 
-}  // namespace abt::bench
+}  // namespace abt::support

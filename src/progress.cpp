@@ -1,8 +1,8 @@
-#include "abt_bench/progress.hpp"
+#include "abt/support/progress.hpp"
 
 #include <algorithm>
 
-#include "abt_bench/format.hpp"
+#include "abt/support/format.hpp"
 
 #if defined(_WIN32)
 #include <io.h>
@@ -10,7 +10,7 @@
 #include <unistd.h>
 #endif
 
-namespace abt::bench {
+namespace abt::support {
 
 std::string progress_line(std::size_t done, std::size_t total, double elapsed_seconds,
                           std::size_t width) {
@@ -66,4 +66,4 @@ void ProgressBar::finish() {
   drawn_ = false;
 }
 
-}  // namespace abt::bench
+}  // namespace abt::support
