@@ -19,7 +19,6 @@
 #include <fstream>
 #include <iostream>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -242,15 +241,8 @@ int evaluate_command(const Options& o) {
   }));
   written.push_back(write_file(
       dir, "reports.csv", [&](std::ostream& s) { write_reports_csv(s, scenario, result.runs); }));
-  written.push_back(write_file(dir, "runs.jsonl", [&](std::ostream& s) {
-    for (const RunRecord& r : result.runs) {
-      std::ostringstream line;
-      write_run_json(line, scenario, r);
-      std::string text = line.str();
-      std::erase(text, '\n');
-      s << text << '\n';
-    }
-  }));
+  written.push_back(write_file(
+      dir, "runs.jsonl", [&](std::ostream& s) { write_runs_jsonl(s, scenario, result.runs); }));
   std::size_t first = 0;
   for (FlightMode mode : plan.modes) {
     for (const std::string& site : plan.sites) {

@@ -50,8 +50,8 @@ target_include_directories(abt_sar PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(abt_sar
   PUBLIC abt_core Eigen3::Eigen
-  PRIVATE GeographicLib::GeographicLib octomap yaml-cpp nlohmann_json::nlohmann_json Threads::Threads
-          $<BUILD_INTERFACE:abt_warnings> $<BUILD_INTERFACE:abt_sanitize>)
+  PRIVATE abt::support GeographicLib::GeographicLib octomap yaml-cpp nlohmann_json::nlohmann_json
+          Threads::Threads $<BUILD_INTERFACE:abt_warnings> $<BUILD_INTERFACE:abt_sanitize>)
 target_compile_features(abt_sar PUBLIC cxx_std_20)
 
 # The shipped detector profiles (models/sar/detectors), compiled in the same
@@ -106,7 +106,12 @@ if(ABT_INSTALL)
     "    endif()\n"
     "  endif()\n"
     "endmacro()\n"
-    "include(\"\${CMAKE_CURRENT_LIST_DIR}/abtSarFindDependencies.cmake\")\n")
+    "include(\"\${CMAKE_CURRENT_LIST_DIR}/abtSarFindDependencies.cmake\")\n"
+    "# abt::sar links abt::support, which abtConfig.cmake loads before it.\n"
+    "if((NOT DEFINED abt_sar_FOUND OR abt_sar_FOUND) AND NOT TARGET abt::support)\n"
+    "  set(abt_sar_FOUND FALSE)\n"
+    "  set(abt_NOT_FOUND_MESSAGE \"abt::sar needs abt::support (abtSupportTargets.cmake), which was not found\")\n"
+    "endif()\n")
   install(FILES
     "${CMAKE_CURRENT_BINARY_DIR}/abtSarDependencies.cmake"
     "${PROJECT_SOURCE_DIR}/cmake/FindGeographicLib.cmake"

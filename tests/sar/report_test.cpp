@@ -699,6 +699,30 @@ TEST(ReportRunJson, NoVictimAndNoTimeAreNull) {
   EXPECT_EQ(logged.at("true_victim"), false);
 }
 
+TEST(ReportRunJson, JsonLinesHoldOneRunLogALine) {
+  const Scenario scenario = field_trial();
+  RunRecord a = run(FlightMode::hybrid, "L1", 1, kL1, {report(20.4, 8.3, 0.88, 3, 88.5)});
+  a.end_reason = "a \"quoted\"\nreason";
+  const RunRecord b = run(FlightMode::mission, "L2", 2, kL2, {});
+  const std::vector<RunRecord> runs = {a, b};
+  const std::string text =
+      written([&](std::ostream& out) { abt::sar::write_runs_jsonl(out, scenario, runs); });
+  std::istringstream in(text);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  ASSERT_EQ(lines.size(), 2u) << text;
+  EXPECT_EQ(text.back(), '\n');
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    // Each line is the run's own log, read back whole.
+    const std::string alone =
+        written([&](std::ostream& out) { abt::sar::write_run_json(out, scenario, runs[i]); });
+    EXPECT_EQ(json::parse(lines[i]), json::parse(alone)) << lines[i];
+  }
+  EXPECT_EQ(json::parse(lines[0]).at("end_reason"), "a \"quoted\"\nreason");
+  EXPECT_EQ(json::parse(lines[1]).at("site"), "L2");
+  EXPECT_EQ(written([&](std::ostream& out) { abt::sar::write_runs_jsonl(out, scenario, {}); }), "");
+}
+
 // ---- pictures ----
 
 TEST(ReportSvg, MapDrawsTheAreaObstaclesAndSitesToScale) {

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <array>
-#include <charconv>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -25,74 +24,35 @@
 #include "abt/sar/camera.hpp"
 #include "abt/sar/detail/format.hpp"
 #include "abt/sar/geodesy.hpp"
+#include "abt/support/format.hpp"
+#include "abt/support/json_lines.hpp"
+#include "abt/support/markdown.hpp"
+#include "abt/support/svg.hpp"
 
 namespace abt::sar {
 
 namespace {
 
 using Json = nlohmann::ordered_json;
+using support::format_finite;
 
 // ---- text ----
 
-/// `value` with `decimals` digits after the point ("-0.0" shown as "0.0"),
-/// or `missing` when it is not finite.
-std::string fixed(double value, int decimals, std::string_view missing = "-") {
-  if (!std::isfinite(value)) return std::string(missing);
-  if (std::abs(value) < 0.5 * std::pow(10.0, -decimals)) value = 0.0;
-  // Enough for the largest double in fixed notation.
-  char buffer[std::numeric_limits<double>::max_exponent10 + 32];
-  const auto result =
-      std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::fixed, decimals);
-  return std::string(buffer, result.ptr);
-}
-
-std::string percent(double share) { return fixed(100.0 * share, 1); }
+std::string percent(double share) { return format_finite(100.0 * share, 1); }
 
 std::string optional_time(const std::optional<double>& time) {
-  return fixed(time.value_or(std::numeric_limits<double>::quiet_NaN()), 2);
+  return format_finite(time.value_or(std::numeric_limits<double>::quiet_NaN()), 2);
 }
 
-std::string xml_escape(std::string_view text) {
-  std::string out;
-  out.reserve(text.size());
-  for (const char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&apos;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
+/// A JSON document as the reports write it: two spaces of indentation, and
+/// bytes that are not UTF-8 (a name from a scenario file) replaced rather than
+/// refused, since a log should not fail over a name.
+std::string document_text(const Json& document) {
+  return document.dump(2, ' ', false, Json::error_handler_t::replace);
 }
 
-/// ` name="value"`, the value escaped.
-std::string attr(std::string_view name, std::string_view value) {
-  return " " + std::string(name) + "=\"" + xml_escape(value) + "\"";
-}
-
-/// A Markdown table cell: a '|' in a site name would end the cell.
-std::string markdown_cell(std::string_view text) {
-  std::string out;
-  for (const char c : text) {
-    if (c == '|') out += '\\';
-    out += c;
-  }
-  return out;
-}
+/// ` name="value"`, the value escaped: the pictures name many attributes.
+constexpr auto& attr = support::xml_attribute;
 
 /// A CSV field, quoted (RFC 4180) when it holds a separator, quote or line break.
 std::string csv_field(std::string_view text) {
@@ -177,18 +137,13 @@ std::string mode_colour(FlightMode mode) {
 
 // ---- tables ----
 
-void markdown_row(std::string& out, const std::vector<std::string>& cells) {
-  out += '|';
-  for (const std::string& cell : cells) out += " " + cell + " |";
-  out += '\n';
-}
-
-/// The header and the rule: the first column left-aligned, numbers right.
-void markdown_header(std::string& out, const std::vector<std::string>& names) {
-  markdown_row(out, names);
-  std::vector<std::string> rule(names.size(), "---:");
-  rule.front() = "---";
-  markdown_row(out, rule);
+/// A table of the evaluation: the first column, the row's name, left-aligned,
+/// the figures right.
+support::Table figures_table(const std::vector<std::string>& names) {
+  std::vector<support::Table::Column> columns;
+  for (const std::string& name : names) columns.push_back({name, support::Align::right});
+  columns.front().align = support::Align::left;
+  return support::Table(std::move(columns));
 }
 
 struct TableRow {
@@ -212,23 +167,10 @@ std::vector<TableRow> table_rows(std::span<const EvaluationCell> cells) {
 
 // ---- SVG ----
 
-/// How an SVG shape is painted; an empty stroke or dash is left out.
-struct Paint {
-  std::string fill = "none";
-  std::string stroke = {};
-  double width = 1.0;
-  double opacity = 1.0;
-  double fill_opacity = 1.0;
-  std::string dash = {};
-};
-
-struct TextStyle {
-  double size = 12.0;
-  std::string_view anchor = "start";
-  std::string_view fill = "#222222";
-  bool bold = false;
-  bool halo = false;  ///< a white outline, to stay legible over the drawing
-};
+using Paint = support::SvgPaint;
+using TextStyle = support::SvgTextStyle;
+using support::SvgCanvas;
+using support::SvgPoint;
 
 /// Markers keep their pixel size at any scale; a dot without fill is a ring.
 enum class Marker : std::uint8_t { dot, cross, star, diamond };
@@ -241,10 +183,13 @@ struct LegendEntry {
   double size = 8.0;  ///< of a marker (px)
 };
 
+/// A point of the picture (pixels) as the canvas takes it.
+SvgPoint pt(const Eigen::Vector2d& p) { return {p.x(), p.y()}; }
+
 /// A map picture in the local frame: metres to pixels, north up, with a
 /// grid, tick labels, a scale bar, a north arrow, a title and a legend panel.
 /// Shapes are given in metres, marker sizes and text in pixels; everything
-/// drawn on the map is clipped to its frame.
+/// drawn on the map is clipped to its frame. Drawn on abt::support's canvas.
 class SvgMap {
  public:
   SvgMap(const Scenario& scenario, std::string title, std::string subtitle)
@@ -277,26 +222,22 @@ class SvgMap {
 
   void polygon(std::span<const Eigen::Vector2d> points, const Paint& paint,
                std::string_view attributes = {}) {
-    body_ +=
-        "<polygon" + points_attr(points) + paint_attr(paint) + std::string(attributes) + "/>\n";
+    body_.polygon(px(points), paint, attributes);
   }
 
   void polyline(std::span<const Eigen::Vector2d> points, const Paint& paint,
                 std::string_view attributes = {}) {
-    body_ +=
-        "<polyline" + points_attr(points) + paint_attr(paint) + std::string(attributes) + "/>\n";
+    body_.polyline(px(points), paint, attributes);
   }
 
   void circle(const Eigen::Vector2d& centre, double radius, const Paint& paint,
               std::string_view attributes = {}) {
-    const Eigen::Vector2d c = px(centre);
-    body_ += "<circle" + attr("cx", num(c.x())) + attr("cy", num(c.y())) +
-             attr("r", num(radius * scale_)) + paint_attr(paint) + std::string(attributes) + "/>\n";
+    body_.circle(pt(px(centre)), radius * scale_, paint, attributes);
   }
 
   void rect(const Eigen::Vector2d& low, const Eigen::Vector2d& high, const Paint& paint,
             std::string_view attributes = {}) {
-    rect_px(body_, px({low.x(), high.y()}), (high - low) * scale_, paint, attributes);
+    body_.rect(pt(px({low.x(), high.y()})), pt((high - low) * scale_), paint, attributes);
   }
 
   void marker(Marker kind, const Eigen::Vector2d& at, double size, const Paint& paint,
@@ -307,11 +248,11 @@ class SvgMap {
   /// Text `offset` pixels from the map point `at`; none for an empty text.
   void label(const Eigen::Vector2d& at, std::string_view text, const Eigen::Vector2d& offset,
              const TextStyle& style) {
-    if (!text.empty()) text_px(body_, px(at) + offset, text, style);
+    if (!text.empty()) body_.text(pt(px(at) + offset), text, style);
   }
 
-  void begin_group(std::string_view attributes) { body_ += "<g" + std::string(attributes) + ">\n"; }
-  void end_group() { body_ += "</g>\n"; }
+  void begin_group(std::string_view attributes) { body_.begin_group(attributes); }
+  void end_group() { body_.end_group(); }
 
   void legend(LegendEntry entry) { legend_.push_back(std::move(entry)); }
   /// A line of text under the legend.
@@ -321,32 +262,32 @@ class SvgMap {
     const Eigen::Vector2d origin(kLeft, kTop);
     const Eigen::Vector2d size = (high_ - low_) * scale_;
     const double panel_x = kLeft + size.x() + kPanelGap;
-    std::string panel;
+    // The panel first: its height is one of the picture's.
+    SvgCanvas panel;
     const double panel_end = draw_panel(panel, {panel_x, kTop});
     const double width = panel_x + kPanelWidth;
     const double height = std::max(kTop + size.y() + kBottom, panel_end + kPanelGap);
 
-    std::string svg = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-    svg += "<svg xmlns=\"http://www.w3.org/2000/svg\"" + attr("width", num(width)) +
-           attr("height", num(height)) + attr("viewBox", "0 0 " + num(width) + " " + num(height)) +
-           attr("font-family", "DejaVu Sans, Helvetica, Arial, sans-serif") + ">\n";
-    svg += "<title>" + xml_escape(title_) + "</title>\n";
-    svg += "<defs><clipPath id=\"map-frame\">";
-    rect_px(svg, origin, size, {}, {});
-    svg += "</clipPath></defs>\n";
-    rect_px(svg, {0.0, 0.0}, {width, height}, {.fill = "#ffffff"}, {});
-    text_px(svg, {kLeft, 26.0}, title_, {.size = 17.0, .bold = true});
-    text_px(svg, {kLeft, 46.0}, subtitle_, {.size = 12.0, .fill = "#555555"});
-    rect_px(svg, origin, size, {.fill = "#fbfbf8"}, attr("class", "map-frame"));
-    svg += "<g clip-path=\"url(#map-frame)\" stroke-linejoin=\"round\" stroke-linecap=\"round\">\n";
-    svg += body_;
-    svg += "</g>\n";
-    rect_px(svg, origin, size, {.stroke = "#8a8a8a"}, {});
+    SvgCanvas svg;
+    svg.clip_rect("map-frame", pt(origin), pt(size));
+    svg.rect({0.0, 0.0}, {width, height}, {.fill = "#ffffff"});
+    svg.text({kLeft, 26.0}, title_, {.size = 17.0, .bold = true});
+    svg.text({kLeft, 46.0}, subtitle_, {.size = 12.0, .fill = "#555555"});
+    svg.rect(pt(origin), pt(size), {.fill = "#fbfbf8"}, attr("class", "map-frame"));
+    svg.begin_group(attr("clip-path", "url(#map-frame)") + attr("stroke-linejoin", "round") +
+                    attr("stroke-linecap", "round"));
+    svg.append(body_);
+    svg.end_group();
+    svg.rect(pt(origin), pt(size), {.stroke = "#8a8a8a"});
     draw_ticks(svg);
     draw_scale_bar(svg);
-    svg += panel;
-    svg += "</svg>\n";
-    out << svg;
+    svg.append(panel);
+    support::write_svg(out,
+                       {.width = width,
+                        .height = height,
+                        .title = title_,
+                        .font_family = "DejaVu Sans, Helvetica, Arial, sans-serif"},
+                       svg);
   }
 
  private:
@@ -370,8 +311,6 @@ class SvgMap {
     return power;
   }
 
-  static std::string num(double value) { return fixed(value, 2); }
-
   /// The multiples of the grid spacing in [low, high] (a multiple times the
   /// spacing, not a running sum, so that a label reads "30", not "30.000000000000004").
   [[nodiscard]] std::vector<double> grid_lines(double low, double high) const {
@@ -382,173 +321,135 @@ class SvgMap {
     return lines;
   }
 
-  static std::string paint_attr(const Paint& paint) {
-    std::string out = attr("fill", paint.fill);
-    if (!paint.stroke.empty()) {
-      out += attr("stroke", paint.stroke) + attr("stroke-width", num(paint.width));
-    }
-    if (paint.opacity < 1.0) out += attr("opacity", num(paint.opacity));
-    if (paint.fill_opacity < 1.0) out += attr("fill-opacity", num(paint.fill_opacity));
-    if (!paint.dash.empty()) out += attr("stroke-dasharray", paint.dash);
-    return out;
-  }
-
   [[nodiscard]] Eigen::Vector2d px(const Eigen::Vector2d& p) const {
     return {kLeft + (p.x() - low_.x()) * scale_, kTop + (high_.y() - p.y()) * scale_};
   }
 
-  [[nodiscard]] std::string points_attr(std::span<const Eigen::Vector2d> points) const {
-    std::string list;
-    for (const Eigen::Vector2d& p : points) {
-      const Eigen::Vector2d q = px(p);
-      if (!list.empty()) list += ' ';
-      list += num(q.x()) + "," + num(q.y());
-    }
-    return attr("points", list);
-  }
-
-  static void rect_px(std::string& to, const Eigen::Vector2d& corner, const Eigen::Vector2d& size,
-                      const Paint& paint, std::string_view attributes) {
-    to += "<rect" + attr("x", num(corner.x())) + attr("y", num(corner.y())) +
-          attr("width", num(size.x())) + attr("height", num(size.y())) + paint_attr(paint) +
-          std::string(attributes) + "/>\n";
-  }
-
-  static void line_px(std::string& to, const Eigen::Vector2d& a, const Eigen::Vector2d& b,
-                      const Paint& paint) {
-    to += "<line" + attr("x1", num(a.x())) + attr("y1", num(a.y())) + attr("x2", num(b.x())) +
-          attr("y2", num(b.y())) + paint_attr(paint) + "/>\n";
-  }
-
-  static void text_px(std::string& to, const Eigen::Vector2d& at, std::string_view text,
-                      const TextStyle& style) {
-    to += "<text" + attr("x", num(at.x())) + attr("y", num(at.y())) +
-          attr("font-size", num(style.size)) + attr("fill", style.fill);
-    if (style.anchor != "start") to += attr("text-anchor", style.anchor);
-    if (style.bold) to += attr("font-weight", "bold");
-    if (style.halo) {
-      to += attr("stroke", "#ffffff") + attr("stroke-width", "3") +
-            attr("stroke-linejoin", "round") + attr("paint-order", "stroke");
-    }
-    to += ">" + xml_escape(text) + "</text>\n";
+  [[nodiscard]] std::vector<SvgPoint> px(std::span<const Eigen::Vector2d> points) const {
+    std::vector<SvgPoint> pixels;
+    pixels.reserve(points.size());
+    for (const Eigen::Vector2d& p : points) pixels.push_back(pt(px(p)));
+    return pixels;
   }
 
   /// A marker of `size` pixels centred on `at` (pixels).
-  static void marker_px(std::string& to, Marker kind, const Eigen::Vector2d& at, double size,
+  static void marker_px(SvgCanvas& to, Marker kind, const Eigen::Vector2d& at, double size,
                         const Paint& paint, std::string_view attributes) {
     const double r = size / 2.0;
+    // A star's points alternate with its inner corners (`inner` of the radius).
     const auto vertices = [&](std::size_t count, double inner) {
-      std::string list;
+      std::vector<SvgPoint> corners;
       for (std::size_t i = 0; i < count; ++i) {
         const double angle =
             2.0 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(count);
         const double radius = (i % 2 == 1) ? r * inner : r;
-        if (!list.empty()) list += ' ';
-        list +=
-            num(at.x() + radius * std::sin(angle)) + "," + num(at.y() - radius * std::cos(angle));
+        corners.push_back({at.x() + radius * std::sin(angle), at.y() - radius * std::cos(angle)});
       }
-      return attr("points", list);
+      return corners;
     };
     switch (kind) {
       case Marker::dot:
-        to += "<circle" + attr("cx", num(at.x())) + attr("cy", num(at.y())) + attr("r", num(r));
+        to.circle(pt(at), r, paint, attributes);
         break;
-      case Marker::cross:
-        to += "<path" +
-              attr("d", "M" + num(at.x() - r) + "," + num(at.y() - r) + "L" + num(at.x() + r) +
-                            "," + num(at.y() + r) + "M" + num(at.x() - r) + "," + num(at.y() + r) +
-                            "L" + num(at.x() + r) + "," + num(at.y() - r));
+      case Marker::cross: {
+        const auto corner = [&](double dx, double dy) {
+          return support::svg_number(at.x() + dx) + "," + support::svg_number(at.y() + dy);
+        };
+        to.path("M" + corner(-r, -r) + "L" + corner(r, r) + "M" + corner(-r, r) + "L" +
+                    corner(r, -r),
+                paint, attributes);
         break;
+      }
       case Marker::star:
-        to += "<polygon" + vertices(10, 0.45);
+        to.polygon(vertices(10, 0.45), paint, attributes);
         break;
       case Marker::diamond:
-        to += "<polygon" + vertices(4, 1.0);
+        to.polygon(vertices(4, 1.0), paint, attributes);
         break;
     }
-    to += paint_attr(paint) + std::string(attributes) + "/>\n";
   }
 
   void draw_grid() {
     const Paint paint{.stroke = "#e4e4e0", .width = 1.0};
     for (const double x : grid_lines(low_.x(), high_.x())) {
-      line_px(body_, px({x, low_.y()}), px({x, high_.y()}), paint);
+      body_.line(pt(px({x, low_.y()})), pt(px({x, high_.y()})), paint);
     }
     for (const double y : grid_lines(low_.y(), high_.y())) {
-      line_px(body_, px({low_.x(), y}), px({high_.x(), y}), paint);
+      body_.line(pt(px({low_.x(), y})), pt(px({high_.x(), y})), paint);
     }
   }
 
-  void draw_ticks(std::string& to) const {
+  void draw_ticks(SvgCanvas& to) const {
     const TextStyle tick{.size = 10.0, .fill = "#666666"};
     const double bottom = px(low_).y();
     TextStyle below = tick;
     below.anchor = "middle";
     for (const double x : grid_lines(low_.x(), high_.x())) {
-      text_px(to, {px({x, 0.0}).x(), bottom + 13.0}, detail::format_number(x), below);
+      to.text({px({x, 0.0}).x(), bottom + 13.0}, detail::format_number(x), below);
     }
     TextStyle left = tick;
     left.anchor = "end";
     for (const double y : grid_lines(low_.y(), high_.y())) {
-      text_px(to, {kLeft - 5.0, px({0.0, y}).y() + 3.5}, detail::format_number(y), left);
+      to.text({kLeft - 5.0, px({0.0, y}).y() + 3.5}, detail::format_number(y), left);
     }
-    text_px(to, {px(high_).x(), bottom + 26.0}, "east (m)",
+    to.text({px(high_).x(), bottom + 26.0}, "east (m)",
             {.size = 10.0, .anchor = "end", .fill = "#666666"});
   }
 
   /// A bar of `grid_` metres in two halves, below the map.
-  void draw_scale_bar(std::string& to) const {
+  void draw_scale_bar(SvgCanvas& to) const {
     const double length = grid_ * scale_;
     const Eigen::Vector2d at(kLeft, px(low_).y() + 40.0);
-    to += "<g class=\"scale-bar\">\n";
-    rect_px(to, at, {length / 2.0, 6.0}, {.fill = "#222222", .stroke = "#222222"}, {});
-    rect_px(to, at + Eigen::Vector2d(length / 2.0, 0.0), {length / 2.0, 6.0},
-            {.fill = "#ffffff", .stroke = "#222222"}, {});
+    to.begin_group(attr("class", "scale-bar"));
+    to.rect(pt(at), {length / 2.0, 6.0}, {.fill = "#222222", .stroke = "#222222"});
+    to.rect(pt(at + Eigen::Vector2d(length / 2.0, 0.0)), {length / 2.0, 6.0},
+            {.fill = "#ffffff", .stroke = "#222222"});
     const TextStyle style{.size = 11.0, .anchor = "middle"};
-    text_px(to, at + Eigen::Vector2d(0.0, 20.0), "0", style);
-    text_px(to, at + Eigen::Vector2d(length, 20.0), detail::format_number(grid_) + " m", style);
-    to += "</g>\n";
+    to.text(pt(at + Eigen::Vector2d(0.0, 20.0)), "0", style);
+    to.text(pt(at + Eigen::Vector2d(length, 20.0)), detail::format_number(grid_) + " m", style);
+    to.end_group();
   }
 
   /// The north arrow, the legend and the notes, from `at` down; returns the
   /// bottom.
-  [[nodiscard]] double draw_panel(std::string& to, const Eigen::Vector2d& at) const {
+  [[nodiscard]] double draw_panel(SvgCanvas& to, const Eigen::Vector2d& at) const {
     const Eigen::Vector2d tip = at + Eigen::Vector2d(14.0, 0.0);
-    to += "<g class=\"north-arrow\">\n<polygon" +
-          attr("points", num(tip.x()) + "," + num(tip.y()) + " " + num(tip.x() + 8.0) + "," +
-                             num(tip.y() + 24.0) + " " + num(tip.x()) + "," + num(tip.y() + 18.0) +
-                             " " + num(tip.x() - 8.0) + "," + num(tip.y() + 24.0)) +
-          paint_attr({.fill = "#222222"}) + "/>\n";
-    text_px(to, tip + Eigen::Vector2d(0.0, 40.0), "N",
+    to.begin_group(attr("class", "north-arrow"));
+    const std::array<SvgPoint, 4> arrow = {{{tip.x(), tip.y()},
+                                            {tip.x() + 8.0, tip.y() + 24.0},
+                                            {tip.x(), tip.y() + 18.0},
+                                            {tip.x() - 8.0, tip.y() + 24.0}}};
+    to.polygon(arrow, {.fill = "#222222"});
+    to.text(pt(tip + Eigen::Vector2d(0.0, 40.0)), "N",
             {.size = 13.0, .anchor = "middle", .bold = true});
-    to += "</g>\n";
+    to.end_group();
 
     double y = at.y() + 72.0;
-    to += "<g class=\"legend\">\n";
-    text_px(to, {at.x(), y}, "Legend", {.size = 13.0, .bold = true});
+    to.begin_group(attr("class", "legend"));
+    to.text({at.x(), y}, "Legend", {.size = 13.0, .bold = true});
     y += 8.0;
     for (const LegendEntry& entry : legend_) {
       y += kLegendRow;
       const Eigen::Vector2d centre(at.x() + 14.0, y - 4.0);
       switch (entry.symbol) {
         case LegendEntry::Symbol::swatch:
-          rect_px(to, centre - Eigen::Vector2d(12.0, 7.0), {24.0, 14.0}, entry.paint, {});
+          to.rect(pt(centre - Eigen::Vector2d(12.0, 7.0)), {24.0, 14.0}, entry.paint);
           break;
         case LegendEntry::Symbol::line:
-          line_px(to, centre - Eigen::Vector2d(13.0, 0.0), centre + Eigen::Vector2d(13.0, 0.0),
+          to.line(pt(centre - Eigen::Vector2d(13.0, 0.0)), pt(centre + Eigen::Vector2d(13.0, 0.0)),
                   entry.paint);
           break;
         case LegendEntry::Symbol::marker:
           marker_px(to, entry.marker, centre, entry.size, entry.paint, {});
           break;
       }
-      text_px(to, {at.x() + 36.0, y}, entry.label, {});
+      to.text({at.x() + 36.0, y}, entry.label, {});
     }
-    to += "</g>\n";
+    to.end_group();
     y += notes_.empty() ? 0.0 : 12.0;
     for (const std::string& note : notes_) {
       y += kNoteRow;
-      text_px(to, {at.x(), y}, note, {.fill = "#333333"});
+      to.text({at.x(), y}, note, {.fill = "#333333"});
     }
     return y;
   }
@@ -559,7 +460,7 @@ class SvgMap {
   Eigen::Vector2d high_;            ///< north-east
   double scale_ = kPixelsPerMetre;  ///< px per m
   double grid_ = 10.0;              ///< grid spacing and scale bar (m)
-  std::string body_;
+  SvgCanvas body_;                  ///< what is drawn on the map, clipped to its frame
   std::vector<LegendEntry> legend_;
   std::vector<std::string> notes_;
 };
@@ -711,33 +612,36 @@ std::string ramp(double t) {
 
 std::string format_tables(std::span<const EvaluationCell> cells) {
   const std::vector<TableRow> rows = table_rows(cells);
-  std::string out = "Detection outcomes per run (paper: Tab. metrics_rgb)\n\n";
-  markdown_header(out, {"mode (site)", "runs", "TP %", "FP %", "FN %", "paper runs", "paper TP %",
-                        "paper FP %", "paper FN %", "inspections / run"});
+  support::Table outcomes =
+      figures_table({"mode (site)", "runs", "TP %", "FP %", "FN %", "paper runs", "paper TP %",
+                     "paper FP %", "paper FN %", "inspections / run"});
   for (const TableRow& row : rows) {
     const EvaluationCell& c = *row.cell;
     const std::optional<PaperRow>& p = row.paper;
-    markdown_row(out, {markdown_cell(mode_site(c.mode, c.site)), std::to_string(c.runs),
-                       percent(c.true_positive), percent(c.false_positive),
-                       percent(c.false_negative), p ? std::to_string(p->runs) : "-",
-                       p ? percent(p->true_positive) : "-", p ? percent(p->false_positive) : "-",
-                       p ? percent(p->false_negative) : "-", fixed(c.mean_inspections, 2)});
+    outcomes.add_row({mode_site(c.mode, c.site), std::to_string(c.runs), percent(c.true_positive),
+                      percent(c.false_positive), percent(c.false_negative),
+                      p ? std::to_string(p->runs) : "-", p ? percent(p->true_positive) : "-",
+                      p ? percent(p->false_positive) : "-", p ? percent(p->false_negative) : "-",
+                      format_finite(c.mean_inspections, 2)});
   }
-  out +=
-      "\nTime to locate the victim, s, over the runs that located it (paper: Tab. "
-      "duration_rgb; it gives mission mode one figure for both sites)\n\n";
-  markdown_header(out, {"mode (site)", "located", "mean (s)", "SD", "SE", "paper mean", "paper SD",
-                        "paper SE", "max planning (ms)"});
+  support::Table durations =
+      figures_table({"mode (site)", "located", "mean (s)", "SD", "SE", "paper mean", "paper SD",
+                     "paper SE", "max planning (ms)"});
   for (const TableRow& row : rows) {
     const EvaluationCell& c = *row.cell;
     const std::optional<PaperRow>& p = row.paper;
-    markdown_row(out, {markdown_cell(mode_site(c.mode, c.site)),
+    durations.add_row({mode_site(c.mode, c.site),
                        std::to_string(c.located) + "/" + std::to_string(c.runs),
-                       fixed(c.mean_time, 2), fixed(c.sd_time, 2), fixed(c.se_time, 2),
-                       p ? optional_time(p->mean_time) : "-", p ? optional_time(p->sd_time) : "-",
-                       p ? optional_time(p->se_time) : "-", fixed(c.max_planning_ms, 2)});
+                       format_finite(c.mean_time, 2), format_finite(c.sd_time, 2),
+                       format_finite(c.se_time, 2), p ? optional_time(p->mean_time) : "-",
+                       p ? optional_time(p->sd_time) : "-", p ? optional_time(p->se_time) : "-",
+                       format_finite(c.max_planning_ms, 2)});
   }
-  return out;
+  return "Detection outcomes per run (paper: Tab. metrics_rgb)\n\n" +
+         support::render_markdown(outcomes) +
+         "\nTime to locate the victim, s, over the runs that located it (paper: Tab. "
+         "duration_rgb; it gives mission mode one figure for both sites)\n\n" +
+         support::render_markdown(durations);
 }
 
 void write_reports_geojson(std::ostream& out, const Scenario& scenario,
@@ -760,7 +664,7 @@ void write_reports_geojson(std::ostream& out, const Scenario& scenario,
                           {"y_m", r.report->position.y()}}}});
   }
   const Json collection = {{"type", "FeatureCollection"}, {"features", std::move(features)}};
-  out << collection.dump(2, ' ', false, Json::error_handler_t::replace) << '\n';
+  out << document_text(collection) << '\n';
 }
 
 void write_reports_csv(std::ostream& out, const Scenario& scenario,
@@ -769,11 +673,16 @@ void write_reports_csv(std::ostream& out, const Scenario& scenario,
       "mode,site,seed,time_s,latitude,longitude,x_m,y_m,confidence,frames,true_victim\n";
   for (const LocatedReport& r : locate_reports(scenario, runs, "abt::sar::write_reports_csv")) {
     const std::vector<std::string> fields = {
-        std::string(to_string(r.run->mode)), csv_field(r.run->site),
-        std::to_string(r.run->seed),         fixed(r.report->time, 2, ""),
-        fixed(r.geo.latitude_deg, 7),        fixed(r.geo.longitude_deg, 7),
-        fixed(r.report->position.x(), 3),    fixed(r.report->position.y(), 3),
-        fixed(r.report->confidence, 3, ""),  std::to_string(r.report->frames),
+        std::string(to_string(r.run->mode)),
+        csv_field(r.run->site),
+        std::to_string(r.run->seed),
+        format_finite(r.report->time, 2, ""),
+        format_finite(r.geo.latitude_deg, 7),
+        format_finite(r.geo.longitude_deg, 7),
+        format_finite(r.report->position.x(), 3),
+        format_finite(r.report->position.y(), 3),
+        format_finite(r.report->confidence, 3, ""),
+        std::to_string(r.report->frames),
         r.true_victim ? "true" : "false"};
     for (std::size_t i = 0; i < fields.size(); ++i) csv += (i == 0 ? "" : ",") + fields[i];
     csv += '\n';
@@ -781,7 +690,10 @@ void write_reports_csv(std::ostream& out, const Scenario& scenario,
   out << csv;
 }
 
-void write_run_json(std::ostream& out, const Scenario& scenario, const RunRecord& run) {
+namespace {
+
+/// The log of one run: run.json's document and a line of runs.jsonl.
+Json run_log(const Scenario& scenario, const RunRecord& run) {
   // A log: non-finite numbers are written as null (nlohmann's way) rather
   // than refused, and so is the WGS84 position of a non-finite location.
   const auto located = [&](const Eigen::Vector2d& p) {
@@ -851,7 +763,7 @@ void write_run_json(std::ostream& out, const Scenario& scenario, const RunRecord
                     {"z", p.position.z()},
                     {"planning", p.planning}});
   }
-  const Json log = {
+  Json log = {
       {"scenario", scenario.name},
       {"mode", to_string(run.mode)},
       {"site", run.site},
@@ -875,7 +787,19 @@ void write_run_json(std::ostream& out, const Scenario& scenario, const RunRecord
       {"detections", std::move(detections)},
       {"steps", std::move(steps)},
       {"path", std::move(path)}};
-  out << log.dump(2, ' ', false, Json::error_handler_t::replace) << '\n';
+  return log;
+}
+
+}  // namespace
+
+void write_run_json(std::ostream& out, const Scenario& scenario, const RunRecord& run) {
+  out << document_text(run_log(scenario, run)) << '\n';
+}
+
+void write_runs_jsonl(std::ostream& out, const Scenario& scenario,
+                      std::span<const RunRecord> runs) {
+  support::JsonLines lines(out);
+  for (const RunRecord& run : runs) lines.write_text(document_text(run_log(scenario, run)));
 }
 
 void write_map_svg(std::ostream& out, const Scenario& scenario) {
@@ -981,7 +905,7 @@ void write_particles_svg(std::ostream& out, const Scenario& scenario, const RunR
                          const ParticleSnapshot& snapshot) {
   const std::string where = "abt::sar::write_particles_svg: run " + run_label(run);
   require_finite(snapshot.uav, where, "UAV position");
-  const std::string time = fixed(snapshot.time, 1) + " s";
+  const std::string time = format_finite(snapshot.time, 1) + " s";
   SvgMap map(scenario, "Belief at step " + std::to_string(snapshot.step) + ", t = " + time,
              scenario.name + "; " + run_label(run));
   draw_ground(map, scenario);
@@ -1032,8 +956,8 @@ void write_particles_svg(std::ostream& out, const Scenario& scenario, const RunR
                  : static_cast<double>(snapshot.absent) / static_cast<double>(total);
   map.note("step " + std::to_string(snapshot.step) + ", t = " + time);
   const Eigen::Vector3d& uav = snapshot.uav;
-  map.note("UAV at (" + fixed(uav.x(), 1) + ", " + fixed(uav.y(), 1) + ", " + fixed(uav.z(), 1) +
-           ") m");
+  map.note("UAV at (" + format_finite(uav.x(), 1) + ", " + format_finite(uav.y(), 1) + ", " +
+           format_finite(uav.z(), 1) + ") m");
   map.note(counted(total, "particle") + ", " + std::to_string(snapshot.victims.size()) +
            " with a victim");
   map.note("absent: " + std::to_string(snapshot.absent) + " (" + percent(absent_share) + " %)");

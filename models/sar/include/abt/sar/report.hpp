@@ -1,9 +1,10 @@
 #pragma once
 /// What a mission leaves for people: the paper's two tables beside the
 /// paper's figures (Markdown), the reported victim locations as GeoJSON and
-/// CSV in WGS84 for a rescue team, a JSON log per run, and SVG pictures of
-/// the survey area, the flown paths, the belief particles and a heatmap of
-/// reported locations (the paper's heatmap figures).
+/// CSV in WGS84 for a rescue team, a JSON log per run (alone, or one a line
+/// over many runs), and SVG pictures of the survey area, the flown paths, the
+/// belief particles and a heatmap of reported locations (the paper's heatmap
+/// figures).
 
 #include <iosfwd>
 #include <span>
@@ -36,6 +37,11 @@ void write_reports_csv(std::ostream& out, const Scenario& scenario,
 /// detections, steps (action, observation, planning time), path. A log:
 /// non-finite numbers are written as null, not refused.
 void write_run_json(std::ostream& out, const Scenario& scenario, const RunRecord& run);
+/// The runs' logs as JSON lines (abt::support::JsonLines), one run a line, in
+/// the order given: each line is write_run_json's document without its line
+/// breaks (its indentation stays), flushed as it is written.
+void write_runs_jsonl(std::ostream& out, const Scenario& scenario,
+                      std::span<const RunRecord> runs);
 
 /// The pictures share one frame: 10 px per metre (fewer when the map would
 /// pass 900 px), north up, a grid and a scale bar of a round length (10 m for
