@@ -7,7 +7,7 @@
 #
 # The consumers are configured with the same generator, compiler and build type
 # as this tree. Both plan with the solver on a toy problem (common/), and use
-# each model component this tree builds (classic, pomdp_file, sar).
+# each component this tree builds (classic, pomdp_file, sar, support).
 
 set(_abt_pkg_common "${CMAKE_CURRENT_SOURCE_DIR}/common")
 set(_abt_pkg_prefix "${CMAKE_CURRENT_BINARY_DIR}/prefix")
@@ -54,6 +54,10 @@ set(_abt_expect_sar OFF)
 if(TARGET abt::sar)
   set(_abt_expect_sar ON)
 endif()
+set(_abt_expect_support OFF)
+if(TARGET abt::support)
+  set(_abt_expect_support ON)
+endif()
 
 if(ABT_INSTALL)
   add_test(NAME package.install
@@ -62,6 +66,7 @@ if(ABT_INSTALL)
       "-DPREFIX=${_abt_pkg_prefix}"
       "-DCONFIG=$<CONFIG>"
       "-DEXPECT_POMDP_FILE=${_abt_expect_pomdp_file}"
+      "-DEXPECT_SUPPORT=${_abt_expect_support}"
       -P "${CMAKE_CURRENT_SOURCE_DIR}/install_tree.cmake")
   set_tests_properties(package.install PROPERTIES
     FIXTURES_SETUP abt_package_installed
@@ -84,6 +89,7 @@ if(ABT_INSTALL)
         "-DABT_EXPECT_CLASSIC=${_abt_expect_classic}"
         "-DABT_EXPECT_POMDP_FILE=${_abt_expect_pomdp_file}"
         "-DABT_EXPECT_SAR=${_abt_expect_sar}"
+        "-DABT_EXPECT_SUPPORT=${_abt_expect_support}"
       --test-command consumer)
   set_tests_properties(package.find_package PROPERTIES
     FIXTURES_REQUIRED abt_package_installed
@@ -105,6 +111,7 @@ add_test(NAME package.add_subdirectory
       "-DABT_EXPECT_CLASSIC=${_abt_expect_classic}"
       "-DABT_EXPECT_POMDP_FILE=${_abt_expect_pomdp_file}"
       "-DABT_EXPECT_SAR=${_abt_expect_sar}"
+      "-DABT_EXPECT_SUPPORT=${_abt_expect_support}"
     --test-command consumer)
 set_tests_properties(package.add_subdirectory PROPERTIES
   LABELS package

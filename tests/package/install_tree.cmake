@@ -1,11 +1,12 @@
 # cmake -DBUILD_DIR=<build tree> -DPREFIX=<prefix> [-DCONFIG=<config>]
-#       [-DEXPECT_POMDP_FILE=ON] -P install_tree.cmake
+#       [-DEXPECT_POMDP_FILE=ON] [-DEXPECT_SUPPORT=ON] -P install_tree.cmake
 #
 # Installs a build tree into a fresh prefix, so the find_package consumer sees
 # exactly what `cmake --install` puts there and nothing left from an earlier run.
 # EXPECT_POMDP_FILE also requires abt::pomdp_file's package files, its
 # dependency files included: without them a consumer would find the component
-# but fail to link zlib and pugixml.
+# but fail to link zlib and pugixml. EXPECT_SUPPORT requires abt::support's
+# targets file, without which abt::sar, which links it, is not found.
 
 foreach(var IN ITEMS BUILD_DIR PREFIX)
   if(NOT DEFINED ${var} OR "${${var}}" STREQUAL "")
@@ -28,6 +29,9 @@ set(expected_files abtConfig.cmake abtConfigVersion.cmake abtCoreTargets.cmake)
 if(EXPECT_POMDP_FILE)
   list(APPEND expected_files
     abtPomdpFileTargets.cmake abtPomdpFileDependencies.cmake abtPomdpFileFindDependencies.cmake)
+endif()
+if(EXPECT_SUPPORT)
+  list(APPEND expected_files abtSupportTargets.cmake)
 endif()
 foreach(file IN LISTS expected_files)
   file(GLOB_RECURSE found "${PREFIX}/*/${file}")

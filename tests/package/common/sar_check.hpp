@@ -3,15 +3,18 @@
 /// (its built-in scenario, so the YAML, GeographicLib and OctoMap parts are
 /// all linked), planned for a few hundred episodes from the start corner;
 /// then the onboard loop against the simulated UAV for three planner steps
-/// (its planner thread linked too).
+/// (its planner thread linked too), and the survey map as SVG (its reports
+/// are drawn with abt::support, which abt::sar's link line must bring).
 
 #include <cstdio>
 #include <optional>
+#include <sstream>
 #include <stop_token>
 #include <string>
 
 #include "abt/abt.hpp"
 #include "abt/sar/onboard.hpp"
+#include "abt/sar/report.hpp"
 #include "abt/sar/scenario.hpp"
 #include "abt/sar/sim_vehicle.hpp"
 #include "abt/sar/victim_search.hpp"
@@ -72,6 +75,18 @@ inline int run_onboard_check() {
     return 1;
   }
   std::printf("sar: onboard, 3 steps, %zu setpoints\n", record.setpoints.size());
+  return 0;
+}
+
+inline int run_report_check() {
+  std::ostringstream svg;
+  abt::sar::write_map_svg(svg, abt::sar::default_scenario());
+  const std::string text = svg.str();
+  if (text.rfind("<?xml", 0) != 0 || text.find("class=\"victim-site\"") == std::string::npos) {
+    std::puts("sar: the survey map is not an SVG picture of the sites");
+    return 1;
+  }
+  std::printf("sar: survey map, %zu bytes of SVG\n", text.size());
   return 0;
 }
 
