@@ -19,19 +19,18 @@
 #include <fstream>
 #include <iostream>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <vector>
 
-#include "abt/sar/sim/evaluation.hpp"
 #include "abt/sar/flight/lawnmower.hpp"
-#include "abt/sar/sim/mission.hpp"
 #include "abt/sar/flight/onboard_config.hpp"
-#include "abt/sar/sim/report.hpp"
 #include "abt/sar/flight/scenario.hpp"
+#include "abt/sar/sim/evaluation.hpp"
+#include "abt/sar/sim/mission.hpp"
+#include "abt/sar/sim/report.hpp"
 #include "abt/sar/sim/vehicle.hpp"
-#include "abt_bench/format.hpp"
-#include "abt_bench/progress.hpp"
+#include "abt/support/format.hpp"
+#include "abt/support/progress.hpp"
 
 namespace fs = std::filesystem;
 using namespace abt::sar;
@@ -70,9 +69,9 @@ SimScenario load(const Options& o) {
   SimScenario scenario = o.scenario.empty() ? default_sim_scenario() : load_sim_scenario(o.scenario);
   if (o.threshold) {
     if (!(*o.threshold > scenario.settings.zeta_min && *o.threshold <= 1.0)) {
-      throw UsageError("--threshold " + abt::bench::format_number(*o.threshold) +
+      throw UsageError("--threshold " + abt::support::format_number(*o.threshold) +
                        ": must be above planner.zeta_min (" +
-                       abt::bench::format_number(scenario.settings.zeta_min) + ") and at most 1");
+                       abt::support::format_number(scenario.settings.zeta_min) + ") and at most 1");
     }
     scenario.settings.threshold = *o.threshold;
   }
@@ -151,9 +150,8 @@ void make_dir(const fs::path& dir) {
   if (ec) throw std::runtime_error(dir.string() + ": cannot create the folder: " + ec.message());
 }
 
-std::string fmt(double v, int decimals) {
-  return std::isfinite(v) ? abt::bench::format_fixed(v, decimals) : "-";
-}
+/// A figure of the printed summary; "-" for one that is not finite (none).
+std::string fmt(double v, int decimals) { return abt::support::format_finite(v, decimals); }
 
 int run_command(const Options& o) {
   SimScenario scenario = load(o);
@@ -224,7 +222,8 @@ int evaluate_command(const Options& o) {
   plan.seed = o.seed;
   plan.threads = o.threads;
   const std::size_t total = plan.modes.size() * plan.sites.size() * plan.runs;
-  abt::bench::ProgressBar bar(std::cerr, total, !o.no_progress && abt::bench::stderr_is_terminal());
+  abt::support::ProgressBar bar(std::cerr, total,
+                               !o.no_progress && abt::support::stderr_is_terminal());
   const auto started = std::chrono::steady_clock::now();
   const Evaluation result =
       evaluate(scenario, settings, plan, [&](std::size_t done, std::size_t) { bar.update(done); });
@@ -242,15 +241,8 @@ int evaluate_command(const Options& o) {
   }));
   written.push_back(write_file(
       dir, "reports.csv", [&](std::ostream& s) { write_reports_csv(s, scenario, result.runs); }));
-  written.push_back(write_file(dir, "runs.jsonl", [&](std::ostream& s) {
-    for (const RunRecord& r : result.runs) {
-      std::ostringstream line;
-      write_run_json(line, scenario, r);
-      std::string text = line.str();
-      std::erase(text, '\n');
-      s << text << '\n';
-    }
-  }));
+  written.push_back(write_file(
+      dir, "runs.jsonl", [&](std::ostream& s) { write_runs_jsonl(s, scenario, result.runs); }));
   std::size_t first = 0;
   for (FlightMode mode : plan.modes) {
     for (const std::string& site : plan.sites) {

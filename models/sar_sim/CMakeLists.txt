@@ -30,7 +30,7 @@ target_include_directories(abt_sar_sim PRIVATE
   "$<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/models/sar_flight/src>")
 target_link_libraries(abt_sar_sim
   PUBLIC abt_sar_flight
-  PRIVATE yaml-cpp nlohmann_json::nlohmann_json Threads::Threads
+  PRIVATE abt::support yaml-cpp nlohmann_json::nlohmann_json Threads::Threads
           $<BUILD_INTERFACE:abt_warnings> $<BUILD_INTERFACE:abt_sanitize>)
 
 abt_install_component(sar_sim STEM SarSim

@@ -32,3 +32,4 @@ abt_check_headers(abt::pomdp_file "${PROJECT_SOURCE_DIR}/models/pomdp_file/inclu
 abt_check_headers(abt::sar "${PROJECT_SOURCE_DIR}/models/sar/include")
 abt_check_headers(abt::sar_flight "${PROJECT_SOURCE_DIR}/models/sar_flight/include")
 abt_check_headers(abt::sar_sim "${PROJECT_SOURCE_DIR}/models/sar_sim/include")
+abt_check_headers(abt::support "${PROJECT_SOURCE_DIR}/src/include")

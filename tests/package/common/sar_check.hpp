@@ -4,16 +4,20 @@
 /// GeographicLib and OctoMap parts are all linked), planned for a few
 /// hundred episodes from the start corner; then the flight controller,
 /// onboard, against abt::sar_sim's simulated UAV for three planner steps (its
-/// planner thread linked too). The model alone: sar_model_check.hpp.
+/// planner thread linked too), and the survey map as SVG (abt::sar_sim's
+/// reports are drawn with abt::support, which its link line must bring).
+/// The model alone: sar_model_check.hpp.
 
 #include <cstdio>
 #include <optional>
+#include <sstream>
 #include <stop_token>
 #include <string>
 
 #include "abt/abt.hpp"
 #include "abt/sar/flight/onboard_config.hpp"
 #include "abt/sar/flight/scenario.hpp"
+#include "abt/sar/sim/report.hpp"
 #include "abt/sar/sim/scenario.hpp"
 #include "abt/sar/sim/vehicle.hpp"
 #include "abt/sar/victim_search.hpp"
@@ -74,6 +78,18 @@ inline int run_onboard_check() {
     return 1;
   }
   std::printf("sar: onboard, 3 steps, %zu setpoints\n", record.setpoints.size());
+  return 0;
+}
+
+inline int run_report_check() {
+  std::ostringstream svg;
+  abt::sar::write_map_svg(svg, abt::sar::default_sim_scenario());
+  const std::string text = svg.str();
+  if (text.rfind("<?xml", 0) != 0 || text.find("class=\"victim-site\"") == std::string::npos) {
+    std::puts("sar: the survey map is not an SVG picture of the sites");
+    return 1;
+  }
+  std::printf("sar: survey map, %zu bytes of SVG\n", text.size());
   return 0;
 }
 
