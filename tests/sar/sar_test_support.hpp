@@ -6,7 +6,9 @@
 /// - `ScratchDirectory`: a fixture base giving each test a fresh directory of
 ///   its own for the files it writes, never the source tree;
 /// - `BoostPolygon` and `boost_polygon`: Boost.Geometry as the independent
-///   point-in-polygon oracle the footprint tests compare against, and `kDeg`.
+///   point-in-polygon oracle the footprint tests compare against, and `kDeg`;
+/// - `with_line`: a file's text with one line replaced, for the tests of a
+///   reader's messages on the shipped scenario.
 
 #include <gtest/gtest.h>
 
@@ -124,6 +126,17 @@ inline BoostPolygon boost_polygon(const std::vector<Eigen::Vector2d>& corners) {
 /// A camera footprint's four corners as a Boost.Geometry polygon.
 inline BoostPolygon boost_polygon(const Footprint& f) {
   return boost_polygon(std::vector<Eigen::Vector2d>(f.corners.begin(), f.corners.end()));
+}
+
+/// `text` with its line `old_line` replaced by `new_line`; the line must be
+/// there, once.
+inline std::string with_line(std::string text, const std::string& old_line,
+                             const std::string& new_line) {
+  const std::size_t at = text.find(old_line);
+  EXPECT_NE(at, std::string::npos) << old_line;
+  EXPECT_EQ(text.find(old_line, at + 1), std::string::npos) << old_line << " is not unique";
+  if (at == std::string::npos) return text;
+  return text.replace(at, old_line.size(), new_line);
 }
 
 }  // namespace abt::sar::test

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "abt/errors.hpp"
+#include "sar/sar_test_support.hpp"
 
 namespace {
 
@@ -25,11 +26,7 @@ std::string shipped_yaml() {
 
 /// The shipped file with one line replaced (the line must be unique).
 std::string with_line(const std::string& old_line, const std::string& new_line) {
-  std::string yaml = shipped_yaml();
-  const std::size_t at = yaml.find(old_line);
-  EXPECT_NE(at, std::string::npos) << old_line;
-  EXPECT_EQ(yaml.find(old_line, at + 1), std::string::npos) << old_line << " is not unique";
-  return yaml.replace(at, old_line.size(), new_line);
+  return abt::sar::test::with_line(shipped_yaml(), old_line, new_line);
 }
 
 /// The message of the InvalidArgument that parsing `yaml` throws.

@@ -14,5 +14,3 @@ abt_add_gtest(NAME abt_sar_sim_tests
   LIBS abt::sar_sim
   LABELS simulator)
 target_include_directories(abt_sar_sim_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/..")
-target_compile_definitions(abt_sar_sim_tests PRIVATE
-  ABT_SAR_FLIGHT_DIR="${PROJECT_SOURCE_DIR}/models/sar_flight")

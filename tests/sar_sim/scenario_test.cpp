@@ -6,30 +6,20 @@
 
 #include <gtest/gtest.h>
 
-#include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 
 #include "abt/errors.hpp"
+#include "sar/sar_test_support.hpp"
 
 namespace {
 
-std::string shipped_yaml() {
-  std::ifstream in(std::filesystem::path(ABT_SAR_FLIGHT_DIR) / "scenarios" /
-                   "paper_field_trial.yaml");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+/// The shipped scenario's text (compiled in; the flight layer's tests check
+/// that it is the file's).
+std::string shipped_yaml() { return std::string(abt::sar::default_scenario_yaml()); }
 
 /// The shipped file with one line replaced (the line must be unique).
 std::string with_line(const std::string& old_line, const std::string& new_line) {
-  std::string yaml = shipped_yaml();
-  const std::size_t at = yaml.find(old_line);
-  EXPECT_NE(at, std::string::npos) << old_line;
-  EXPECT_EQ(yaml.find(old_line, at + 1), std::string::npos) << old_line << " is not unique";
-  return yaml.replace(at, old_line.size(), new_line);
+  return abt::sar::test::with_line(shipped_yaml(), old_line, new_line);
 }
 
 /// The message of the InvalidArgument that reading `yaml` throws.
