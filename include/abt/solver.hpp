@@ -41,6 +41,7 @@
 #include "abt/budget.hpp"
 #include "abt/change.hpp"
 #include "abt/detail/chunked_vector.hpp"
+#include "abt/detail/format.hpp"
 #include "abt/detail/state_pool.hpp"
 #include "abt/errors.hpp"
 #include "abt/model.hpp"
@@ -171,7 +172,7 @@ class Solver {
     discount_ = static_cast<double>(model_.discount());
     if (!(discount_ > 0.0 && discount_ <= 1.0)) {
       detail::raise<ModelError>("abt::Solver: the model's discount() is " +
-                                std::to_string(discount_) + ", outside (0, 1]");
+                                detail::format_number(discount_) + ", outside (0, 1]");
     }
     if constexpr (!HasHeuristic<Model>) {
       if (options_.leaf == LeafValuation::heuristic) {
@@ -369,8 +370,9 @@ class Solver {
     if (static_cast<double>(changed.discount()) != discount_) {
       detail::raise<InvalidArgument>(
           "abt::Solver::apply_changes: a change altered the model's discount() from " +
-          std::to_string(discount_) + " to " +
-          std::to_string(static_cast<double>(changed.discount())) + "; it must stay the same");
+          detail::format_number(discount_) + " to " +
+          detail::format_number(static_cast<double>(changed.discount())) +
+          "; it must stay the same");
     }
     const Model previous = std::exchange(model_, std::move(changed));
     const std::size_t steps_before = model_steps_;
@@ -452,7 +454,8 @@ class Solver {
       }
       if (std::abs(node.total - total[an]) > tolerance * std::max(1.0, magnitude[an])) {
         fail("action node " + std::to_string(an) + " holds the return sum " +
-             std::to_string(node.total) + "; its episodes give " + std::to_string(total[an]));
+             detail::format_number(node.total) + "; its episodes give " +
+             detail::format_number(total[an]));
       }
     }
     for (std::uint32_t b = 0; b < belief_nodes_.size(); ++b) {
@@ -569,11 +572,13 @@ class Solver {
       detail::raise<InvalidArgument>("abt::SolverOptions: " + what);
     };
     if (!(o.exploration >= 0.0) || !std::isfinite(o.exploration)) {
-      bad("exploration is " + std::to_string(o.exploration) + "; it must be finite and >= 0");
+      bad("exploration is " + detail::format_number(o.exploration) +
+          "; it must be finite and >= 0");
     }
     if (o.max_depth == 0) bad("max_depth is 0; it must be at least 1");
     if (!(o.discount_cutoff >= 0.0 && o.discount_cutoff < 1.0)) {
-      bad("discount_cutoff is " + std::to_string(o.discount_cutoff) + "; it must be in [0, 1)");
+      bad("discount_cutoff is " + detail::format_number(o.discount_cutoff) +
+          "; it must be in [0, 1)");
     }
     if (o.initial_particles == 0) bad("initial_particles is 0; it must be at least 1");
     if (o.replenish_attempts_per_particle == 0) {
@@ -754,7 +759,7 @@ class Solver {
         const double h = static_cast<double>(model_.heuristic_value(s));
         if (!std::isfinite(h)) {
           detail::raise<ModelError>("abt::Solver: the model's heuristic_value() returned " +
-                                    std::to_string(h));
+                                    detail::format_number(h));
         }
         return h;
       }
@@ -792,7 +797,7 @@ class Solver {
   static void check_reward(double r) {
     if (!std::isfinite(r)) [[unlikely]] {
       detail::raise<ModelError>("abt::Solver: the model's step() returned the reward " +
-                                std::to_string(r));
+                                detail::format_number(r));
     }
   }
 
@@ -1246,7 +1251,7 @@ class Solver {
     if (!(p >= 0.0 && p <= 1.0 + 1e-9)) {
       detail::raise<ModelError>(
           "abt::Solver::apply_changes: the model's transition_probability() returned " +
-          std::to_string(p));
+          detail::format_number(p));
     }
     return p;
   }
@@ -1418,7 +1423,7 @@ class Solver {
           static_cast<double>(model_.observation_likelihood(st.next_state, action, observation));
       if (!(w >= 0.0) || !std::isfinite(w)) {
         detail::raise<ModelError>("abt::Solver: observation_likelihood() returned " +
-                                  std::to_string(w));
+                                  detail::format_number(w));
       }
       if (w == 0.0) continue;
       total += w;

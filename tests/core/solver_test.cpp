@@ -293,6 +293,11 @@ TEST(Options, InvalidValuesAreRefusedByName) {
   o = {};
   o.discount_cutoff = 1.5;
   EXPECT_NE(message(o).find("discount_cutoff"), std::string::npos);
+  // The values read as they were given (not "1.500000").
+  EXPECT_NE(message(o).find("discount_cutoff is 1.5;"), std::string::npos) << message(o);
+  o = {};
+  o.exploration = -0.1;
+  EXPECT_NE(message(o).find("exploration is -0.1;"), std::string::npos) << message(o);
   o = {};
   o.leaf = abt::LeafValuation::heuristic;  // Coin has no heuristic
   EXPECT_NE(message(o).find("heuristic"), std::string::npos);
