@@ -42,8 +42,13 @@
 /// (RockSample's `move_rock` moves SAMPLE to the rock's new cell) reaches only
 /// the belief nodes created after it, while the existing ones keep their list
 /// (and the model prices an action that is no longer legal).
+///
+/// The solver's side closes the header: how `Solver::apply_changes` brings its
+/// tree up to date (`ChangeHandling`) and what one call did (`ChangeResult`),
+/// here so that the repair (abt/detail/repair.hpp) and the solver share them.
 
 #include <concepts>
+#include <cstddef>
 #include <cstdint>
 
 #include "abt/model.hpp"
@@ -140,5 +145,35 @@ consteval bool check_changeable_model() {
   static_assert(std::copyable<M>, "abt: changes need a copyable model");
   return ChangeableModel<M>;
 }
+
+// ---- the solver's side ------------------------------------------------------
+
+/// How `Solver::apply_changes` brings the tree up to date with a changed model.
+enum class ChangeHandling {
+  /// ABT's history repair: only the episodes holding an affected state are
+  /// recomputed, each from its first affected entry; the rest is kept.
+  repair,
+  /// The reference for tests: every episode is checked without the index and
+  /// every node's statistics are recomputed from the stored episodes. Same
+  /// result as `repair` (up to rounding), much slower.
+  replay,
+  /// The baseline: the tree is discarded and every episode runs again from
+  /// the state it started from (deleted ones replaced).
+  rebuild,
+};
+
+/// What one `apply_changes` call did.
+struct ChangeResult {
+  std::size_t states_affected = 0;      ///< distinct stored states a change flags
+  std::size_t entries_affected = 0;     ///< live history entries holding them
+  std::size_t episodes_repaired = 0;    ///< episodes recomputed (their values, or entries too)
+  std::size_t episodes_rerouted = 0;    ///< of those, the ones sent down another branch
+  std::size_t episodes_kept = 0;        ///< episodes left exactly as they were
+  std::size_t episodes_removed = 0;     ///< episodes dropped because their first state was deleted
+  std::size_t particles_resampled = 0;  ///< root particles added in place of deleted ones
+  std::size_t episodes_rerun = 0;       ///< `rebuild`: episodes sampled again
+  std::size_t model_steps = 0;          ///< model simulations spent, rollouts included
+  std::size_t root_particles = 0;       ///< the root's particles afterwards
+};
 
 }  // namespace abt

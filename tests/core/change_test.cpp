@@ -27,22 +27,24 @@ struct SolverInspector {
     double total;
     std::uint32_t visits;
   };
+  static const auto& tree(const S& solver) { return solver.search_.tree; }
   static std::vector<NodeStats> action_stats(const S& solver) {
     std::vector<NodeStats> out;
-    for (std::size_t i = 0; i < solver.action_nodes_.size(); ++i) {
-      out.push_back({solver.action_nodes_[i].total, solver.action_nodes_[i].visits});
+    for (std::size_t i = 0; i < tree(solver).action_nodes.size(); ++i) {
+      out.push_back({tree(solver).action_nodes[i].total, tree(solver).action_nodes[i].visits});
     }
     return out;
   }
-  static std::size_t belief_count(const S& solver) { return solver.belief_nodes_.size(); }
+  static std::size_t belief_count(const S& solver) { return tree(solver).beliefs.size(); }
   /// Each live history as its sequence of (state, belief) pairs.
   static std::vector<std::vector<std::pair<typename S::State, std::uint32_t>>> histories(
       const S& solver) {
+    const auto& t = tree(solver);
     std::vector<std::vector<std::pair<typename S::State, std::uint32_t>>> out;
-    for (std::uint32_t start : solver.histories_) {
+    for (std::uint32_t start : t.histories) {
       auto& h = out.emplace_back();
-      for (std::uint32_t i = start, last = solver.episode_end(start); i <= last; ++i) {
-        h.emplace_back(solver.pool_[solver.entries_[i].state], solver.entries_[i].belief);
+      for (std::uint32_t i = start, last = t.episode_end(start); i <= last; ++i) {
+        h.emplace_back(t.pool[t.entries[i].state], t.entries[i].belief);
       }
     }
     return out;
@@ -50,19 +52,24 @@ struct SolverInspector {
   /// Calls f(state, action, reward, next_state) for every stored step.
   template <class F>
   static void for_each_step(const S& solver, F&& f) {
-    for (std::uint32_t start : solver.histories_) {
-      for (std::uint32_t i = start, last = solver.episode_end(start); i < last; ++i) {
-        const auto& e = solver.entries_[i];
-        f(solver.pool_[e.state], solver.actions_[e.action_node], e.reward,
-          solver.pool_[solver.entries_[i + 1].state]);
+    const auto& t = tree(solver);
+    for (std::uint32_t start : t.histories) {
+      for (std::uint32_t i = start, last = t.episode_end(start); i < last; ++i) {
+        const auto& e = t.entries[i];
+        f(t.pool[e.state], t.actions[e.action_node], e.reward, t.pool[t.entries[i + 1].state]);
       }
     }
   }
+  /// Adds `delta` to the return sum of action node `i`, as a bookkeeping slip would.
+  static void add_to_total(S& solver, std::size_t i, double delta) {
+    solver.search_.tree.action_nodes[i].total += delta;
+  }
   template <class F>
   static void for_each_state(const S& solver, F&& f) {
-    for (std::uint32_t start : solver.histories_) {
-      for (std::uint32_t i = start, last = solver.episode_end(start); i <= last; ++i) {
-        f(solver.pool_[solver.entries_[i].state]);
+    const auto& t = tree(solver);
+    for (std::uint32_t start : t.histories) {
+      for (std::uint32_t i = start, last = t.episode_end(start); i <= last; ++i) {
+        f(t.pool[t.entries[i].state]);
       }
     }
   }
@@ -351,8 +358,8 @@ void run_property(std::uint64_t seed, abt::LeafValuation leaf) {
     repaired_total += a.episodes_repaired;
     kept_total += a.episodes_kept;
     expect_same_trees(repaired, reference);
-    repaired.check_consistency();
-    reference.check_consistency();
+    abt::detail::check_consistency(repaired);
+    abt::detail::check_consistency(reference);
     expect_rewards_current(repaired);
     Inspector<M>::for_each_state(repaired, [&](const auto& s) {
       for (const Walk::Change& c : batch) {
@@ -431,7 +438,7 @@ TEST(ApplyChanges, RewardChangeIsRepairedInPlaceAndMatchesRecomputation) {
   EXPECT_EQ(r.model_steps, 0U) << "a reward change needs no simulation";
   // Mended in place: no entry was added.
   EXPECT_EQ(solver.stats().history_entries, before.history_entries);
-  solver.check_consistency();
+  abt::detail::check_consistency(solver);
   expect_rewards_current(solver);
 }
 
@@ -446,7 +453,7 @@ TEST(ApplyChanges, BlockedCellsAreRemovedFromEveryHistoryAndTheRootIsRefilled) {
   // episode's start is replaced by a fresh draw from it.
   EXPECT_EQ(r.particles_resampled, r.episodes_removed);
   EXPECT_EQ(r.root_particles, particles);
-  solver.check_consistency();
+  abt::detail::check_consistency(solver);
   Inspector<Walk>::for_each_state(solver, [](const Walk::State& s) {
     EXPECT_NE(s.pos, 3);
     EXPECT_NE(s.pos, 4);
@@ -455,7 +462,7 @@ TEST(ApplyChanges, BlockedCellsAreRemovedFromEveryHistoryAndTheRootIsRefilled) {
   });
   // The solver plans on: moves into the wall now leave the agent in place.
   solver.improve(abt::Budget::episodes(200));
-  solver.check_consistency();
+  abt::detail::check_consistency(solver);
 }
 
 TEST(ApplyChanges, NoiseChangeReroutesEpisodes) {
@@ -467,7 +474,22 @@ TEST(ApplyChanges, NoiseChangeReroutesEpisodes) {
   // branch; those that ended the walk there observe nothing and stay.
   EXPECT_GT(r.episodes_rerouted, 0U);
   EXPECT_LE(r.episodes_rerouted, r.episodes_repaired);
-  solver.check_consistency();
+  abt::detail::check_consistency(solver);
+}
+
+TEST(CheckConsistency, NamesAReturnSumThatTheEpisodesDoNotGive) {
+  abt::Solver<Walk> solver(exact_walk(), walk_options(6));
+  solver.improve(abt::Budget::episodes(300));
+  abt::detail::check_consistency(solver);
+  Inspector<Walk>::add_to_total(solver, 0, 1.0);
+  try {
+    abt::detail::check_consistency(solver);
+    FAIL() << "the slip went unnoticed";
+  } catch (const abt::LogicError& e) {
+    EXPECT_NE(std::string(e.what()).find("check_consistency: action node 0 holds the return sum"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 /// What `move_right` saw.
@@ -508,7 +530,7 @@ TEST(ApplyChanges, AfterAnUpdateDeletedParticlesAreRelocated) {
     EXPECT_NE(s.goal, goal_cell);
     EXPECT_EQ(s.pos, st.observation.pos) << "relocation keeps what was observed";
   }
-  solver.check_consistency();
+  abt::detail::check_consistency(solver);
 }
 
 TEST(ApplyChanges, RebuildKeepsTheRootParticlesAndRerunsAsManyEpisodes) {
@@ -517,7 +539,7 @@ TEST(ApplyChanges, RebuildKeepsTheRootParticlesAndRerunsAsManyEpisodes) {
   const std::vector<Walk::Change> change{{Kind::reward, 1, -2.0}};
   const abt::ChangeResult r = solver.apply_changes(change, abt::ChangeHandling::rebuild);
   EXPECT_EQ(r.episodes_rerun, 300U);
-  solver.check_consistency();
+  abt::detail::check_consistency(solver);
   expect_rewards_current(solver);
 }
 
@@ -541,7 +563,7 @@ TEST(ApplyChanges, RebuildAfterAnUpdateRunsEachEpisodeAgainFromItsStart) {
   std::sort(sorted.begin(), sorted.end(), key);
   std::sort(after.begin(), after.end(), key);
   EXPECT_EQ(after, sorted) << "the same start states";
-  solver.check_consistency();
+  abt::detail::check_consistency(solver);
   expect_rewards_current(solver);
 }
 
@@ -558,7 +580,7 @@ TEST(ApplyChanges, ARejectedChangeLeavesTheSolverAsItWas) {
   }
   EXPECT_EQ(Inspector<Walk>::histories(solver), before);
   EXPECT_EQ(solver.model().step_reward[2], -1.0) << "the first change must not have been kept";
-  solver.check_consistency();
+  abt::detail::check_consistency(solver);
 }
 
 TEST(ApplyChanges, NoChangeDoesNothing) {
@@ -593,7 +615,7 @@ TEST(ApplyChanges, AModelFailureDuringRepairKeepsTheSurvivingParticles) {
   solver.improve(abt::Budget::episodes(300));
   const std::vector<Walk::Change> change{{Kind::slip, 2, 0.5}};
   EXPECT_THROW(solver.apply_changes(change), abt::ModelError);
-  solver.check_consistency();
+  abt::detail::check_consistency(solver);
   EXPECT_EQ(solver.stats().root_particles, 200U) << "reset to the initial belief";
 }
 
@@ -630,7 +652,7 @@ TEST(ApplyChanges, CoupledRepairDrawsFromTheNewTransitionDistribution) {
     EXPECT_NEAR(share_after, slip, 3.0 * std::sqrt(slip * (1.0 - slip) / after) + 0.01)
         << "slip " << slip;
     EXPECT_GT(r.episodes_kept, 0U);
-    solver.check_consistency();
+    abt::detail::check_consistency(solver);
   }
 }
 

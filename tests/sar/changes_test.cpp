@@ -670,7 +670,7 @@ TEST(SarChanges, TheSolverRepairsItsTreeAsAReplayWould) {
     EXPECT_GT(r.episodes_repaired, 0U);
     EXPECT_GT(r.episodes_kept, 0U) << "the changes are local: some episodes stay as they were";
     EXPECT_EQ(r.states_affected, q.states_affected);
-    EXPECT_NO_THROW(repaired.check_consistency(1e-9));
+    EXPECT_NO_THROW(abt::detail::check_consistency(repaired, 1e-9));
     const auto a = repaired.root_actions();
     const auto b = replayed.root_actions();
     ASSERT_EQ(a.size(), b.size());
@@ -682,7 +682,7 @@ TEST(SarChanges, TheSolverRepairsItsTreeAsAReplayWould) {
     // The repaired tree plans on.
     (void)repaired.improve(abt::Budget::episodes(200));
     EXPECT_TRUE(repaired.best_action().has_value());
-    EXPECT_NO_THROW(repaired.check_consistency(1e-9));
+    EXPECT_NO_THROW(abt::detail::check_consistency(repaired, 1e-9));
   }
 }
 

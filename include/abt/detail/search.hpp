@@ -1,0 +1,225 @@
+#pragma once
+/// The solver's state and its episodes: what every part of the solver works
+/// on (the model, the random stream, the tree), and the sampling of one
+/// episode into the tree.
+///
+/// An episode starts from a root particle, descends by UCB1 (untried actions
+/// first, in random order), takes one untried action, and values the new leaf
+/// with the model's heuristic or a rollout; its discounted returns are then
+/// added to the action nodes it passed (mean backup). The episode loop makes no
+/// virtual call and allocates only when a vector grows. Everything random comes
+/// from the one `rng`, so the same seed and the same calls give the same tree.
+///
+/// `Search` holds that state in public members: the solver's parts
+/// (`abt::Solver` in abt/solver.hpp, replenishment, repair) share it, and the
+/// solver keeps it private, so it is no part of the API.
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <ranges>
+#include <string>
+#include <utility>
+
+#include "abt/detail/belief_tree.hpp"
+#include "abt/detail/format.hpp"
+#include "abt/errors.hpp"
+#include "abt/model.hpp"
+#include "abt/random.hpp"
+
+namespace abt::detail {
+
+/// What the episodes take from `SolverOptions`, in their own terms.
+struct SearchSettings {
+  double exploration = 1.0;
+  std::size_t depth_limit = 90;  ///< max_depth, shortened by the discount cutoff
+  std::size_t rollout_depth = 90;
+  std::size_t initial_particles = 1000;
+  bool heuristic_leaves = false;  ///< leaves take the model's heuristic, not a rollout
+};
+
+template <class Model>
+struct Search {
+  using State = typename Model::State;
+  using Action = typename Model::Action;
+  using Observation = typename Model::Observation;
+  using Key = ObservationKey<Model>;
+  using Tree = BeliefTree<State, Action, Key>;
+  static constexpr std::uint32_t kNone = Tree::kNone;
+  static constexpr std::uint32_t kRoot = Tree::kRoot;
+
+  Search(Model m, std::uint64_t seed) : model(std::move(m)), rng(seed) {}
+
+  Model model;
+  Rng rng;
+  double discount = 1.0;
+  SearchSettings settings;
+  /// The root is the initial belief (no update yet): root states are drawn
+  /// from the model's initial distribution rather than from the particles.
+  bool at_initial_belief = true;
+  std::size_t model_steps = 0;  ///< calls of the model's simulation so far
+  Tree tree;
+
+  /// Forgets the tree and starts again from the initial belief.
+  void reset() {
+    tree.clear();
+    at_initial_belief = true;
+    for (std::size_t i = 0; i < settings.initial_particles; ++i) {
+      tree.add_particle(model.sample_initial_state(rng));
+    }
+  }
+
+  Key key_of(const Observation& o) const {
+    if constexpr (HasObservationKey<Model>) {
+      return model.observation_key(o);
+    } else {
+      return o;
+    }
+  }
+
+  /// How many legal actions `legal` (the model's actions(s) for a state
+  /// that is not terminal) holds; none breaks the model's contract.
+  template <class Range>
+  static std::size_t legal_count(const Range& legal) {
+    const auto n = std::ranges::size(legal);
+    if (n == 0) {
+      raise<ModelError>(
+          "abt::Solver: the model's actions() returned no action for a "
+          "non-terminal state");
+    }
+    return static_cast<std::size_t>(n);
+  }
+
+  static void check_reward(double r) {
+    if (!std::isfinite(r)) [[unlikely]] {
+      raise<ModelError>("abt::Solver: the model's step() returned the reward " +
+                        format_number(r));
+    }
+  }
+
+  /// One episode: descend by UCB from a root state, expand one new belief,
+  /// value it, and back the discounted returns up the episode. `start`: the
+  /// state to start from; null, one sampled from the root.
+  void run_episode(const State* start = nullptr) {
+    State s = start != nullptr    ? *start
+              : at_initial_belief ? model.sample_initial_state(rng)
+                                  : sample_root_state();
+    const std::uint32_t first = Tree::index(tree.entries.size());
+    tree.histories.push_back(first);
+    tree.push_entry(s, kRoot);
+    std::uint32_t b = kRoot;
+    double leaf = 0.0;
+    for (std::size_t depth = 0;; ++depth) {
+      if (depth >= settings.depth_limit || model.is_terminal(s)) break;
+      if (tree.beliefs[b].first_action == kNone) expand(b, s);
+      const std::uint32_t an = select_action(b);
+      auto st = model.step(s, tree.actions[an], rng);
+      ++model_steps;
+      check_reward(st.reward);
+      auto& entry = tree.entries.back();
+      entry.action_node = an;
+      entry.reward = st.reward;
+      const Key key = key_of(st.observation);
+      std::uint32_t child = tree.find_edge(an, key);
+      const bool is_new = child == kNone;
+      if (is_new) child = tree.add_child(an, key);
+      s = std::move(st.next_state);
+      tree.push_entry(s, child);
+      if (st.terminal) break;
+      if (is_new) {
+        leaf = leaf_value(s, depth + 1);
+        break;
+      }
+      b = child;
+    }
+    tree.entries.back().reward = leaf;
+    tree.accumulate(first, Tree::index(tree.entries.size() - 1), +1, discount);
+  }
+
+  /// The value a new leaf at `s`, `depth` steps below the root, starts with.
+  double leaf_value(const State& s, std::size_t depth) {
+    if (depth >= settings.depth_limit || model.is_terminal(s)) return 0.0;
+    if constexpr (HasHeuristic<Model>) {
+      if (settings.heuristic_leaves) {
+        const double h = static_cast<double>(model.heuristic_value(s));
+        if (!std::isfinite(h)) {
+          raise<ModelError>("abt::Solver: the model's heuristic_value() returned " +
+                            format_number(h));
+        }
+        return h;
+      }
+    }
+    return rollout(s, depth);
+  }
+
+ private:
+  State sample_root_state() { return tree.root_state(uniform_index(rng, tree.histories.size())); }
+
+  /// Gives belief `b` its action nodes, from the legal actions of `s`.
+  void expand(std::uint32_t b, const State& s) {
+    auto&& legal = model.actions(s);
+    const std::size_t n = legal_count(legal);
+    const std::uint32_t first = Tree::index(tree.action_nodes.size());
+    for (const auto& a : legal) {
+      tree.actions.push_back(static_cast<Action>(a));
+      tree.action_nodes.push_back(typename Tree::ActionNode{});
+    }
+    tree.beliefs[b].first_action = first;
+    tree.beliefs[b].n_actions = Tree::index(n);
+  }
+
+  /// UCB1 with untried actions first, chosen uniformly among the untried.
+  std::uint32_t select_action(std::uint32_t b) {
+    const auto& node = tree.beliefs[b];
+    const std::uint32_t first = node.first_action;
+    if (node.n_tried < node.n_actions) {
+      auto pick = uniform_index(rng, node.n_actions - node.n_tried);
+      for (std::uint32_t i = first;; ++i) {
+        if (tree.action_nodes[i].visits == 0 && pick-- == 0) return i;
+      }
+    }
+    const double log_n = std::log(static_cast<double>(node.visits));
+    std::uint32_t best = first;
+    double best_score = -std::numeric_limits<double>::infinity();
+    for (std::uint32_t i = first; i < first + node.n_actions; ++i) {
+      const auto& an = tree.action_nodes[i];
+      const double n = an.visits;
+      const double score = an.total / n + settings.exploration * std::sqrt(log_n / n);
+      if (score > best_score) {
+        best_score = score;
+        best = i;
+      }
+    }
+    return best;
+  }
+
+  double rollout(State s, std::size_t depth) {
+    double value = 0.0;
+    double weight = 1.0;
+    for (std::size_t steps = 0; steps < settings.rollout_depth && depth < settings.depth_limit;
+         ++steps, ++depth) {
+      if (model.is_terminal(s)) break;
+      Action a = rollout_action(s);
+      auto st = model.step(s, a, rng);
+      ++model_steps;
+      check_reward(st.reward);
+      value += weight * st.reward;
+      weight *= discount;
+      if (st.terminal) break;
+      s = std::move(st.next_state);
+    }
+    return value;
+  }
+
+  Action rollout_action(const State& s) {
+    if constexpr (HasRolloutPolicy<Model>) {
+      return model.rollout_action(s, rng);
+    } else {
+      auto&& legal = model.actions(s);
+      return static_cast<Action>(legal[uniform_index(rng, legal_count(legal))]);
+    }
+  }
+};
+
+}  // namespace abt::detail
