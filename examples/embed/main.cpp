@@ -273,19 +273,12 @@ int run(const Options& opt) {
       }
     }
 
-    // 2. Plan for what is left of the cycle, minus the margin. A wall budget of
-    // zero would mean "no limit", so with no time left the loop skips planning.
-    abt::ImproveResult planned;
-    const char* plan = "no time left";
-    const auto left =
-        std::chrono::duration_cast<std::chrono::nanoseconds>(deadline - margin - Clock::now());
+    // 2. Plan until the cycle's deadline, less the margin. With no time left
+    // (a deadline already past) improve() runs no episode.
+    abt::Budget budget = opt.episodes > 0 ? abt::Budget::episodes(opt.episodes)
+                                          : abt::Budget::until(deadline - margin);
     const auto plan_start = Clock::now();
-    if (opt.episodes > 0 || left.count() > 0) {
-      abt::Budget budget =
-          opt.episodes > 0 ? abt::Budget::episodes(opt.episodes) : abt::Budget::wall(left);
-      planned = solver.improve(budget.with_stop(abort.get_token()));
-      plan = name(planned.status);
-    }
+    const abt::ImproveResult planned = solver.improve(budget.with_stop(abort.get_token()));
     const double plan_ms = Ms(Clock::now() - plan_start).count();
 
     // 3. Act. The solver may have nothing to offer (no episode ran from this
@@ -310,8 +303,8 @@ int run(const Options& opt) {
     std::printf(
         "cycle %2d  sensor %-2s  update %-18s  improve %-12s %7zu episodes %6.1f ms  -> %-5s  "
         "cycle %6.1f ms %s\n",
-        cycle, sensed, belief, plan, planned.episodes, plan_ms, name(action), cycle_ms,
-        in_time ? "kept" : "MISSED");
+        cycle, sensed, belief, name(planned.status), planned.episodes, plan_ms, name(action),
+        cycle_ms, in_time ? "kept" : "MISSED");
     std::fflush(stdout);
     if (robot.docked() || stopped_in >= 0) break;
 

@@ -181,8 +181,8 @@ class Solver {
   ImproveResult improve(const Budget& budget) {
     if (!budget.bounded()) {
       detail::raise<InvalidArgument>(
-          "abt::Solver::improve: the budget sets no limit (episodes, wall time, CPU time or a "
-          "stop token)");
+          "abt::Solver::improve: the budget sets no limit (episodes, wall time, a deadline, CPU "
+          "time or a stop token)");
     }
     ImproveResult result;
     if (!search_.at_initial_belief && tree().histories.empty()) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <stop_token>
 
@@ -268,6 +269,52 @@ TEST(Budget, TimeBudgetsEnd) {
             abt::ImproveStatus::budget_spent);
   EXPECT_EQ(solver.improve(Budget::cpu(std::chrono::milliseconds(2))).status,
             abt::ImproveStatus::budget_spent);
+}
+
+TEST(Budget, APastDeadlineIsSpentAtOnce) {
+  using Clock = std::chrono::steady_clock;
+  Solver<Coin> solver(Coin{}, seeded(25));
+  const auto result = solver.improve(Budget::until(Clock::now() - std::chrono::seconds(1)));
+  EXPECT_EQ(result.episodes, 0u);
+  EXPECT_EQ(result.model_steps, 0u);
+  EXPECT_EQ(result.status, abt::ImproveStatus::budget_spent);
+  // "Now" is past by the time improve() reads the clock.
+  EXPECT_EQ(solver.improve(Budget::until(Clock::now())).episodes, 0u);
+  // Episodes asked for do not outlast the deadline: the first limit ends planning.
+  Budget budget = Budget::until(Clock::now() - std::chrono::seconds(1));
+  budget.max_episodes = 100;
+  EXPECT_EQ(solver.improve(budget).episodes, 0u);
+  EXPECT_FALSE(solver.best_action().has_value());
+}
+
+TEST(Budget, PlanningEndsAtTheDeadline) {
+  using Clock = std::chrono::steady_clock;
+  Solver<Coin> solver(Coin{}, seeded(26));
+  const auto deadline = Clock::now() + std::chrono::milliseconds(5);
+  const auto result = solver.improve(Budget::until(deadline));
+  EXPECT_GE(Clock::now(), deadline);
+  EXPECT_GT(result.episodes, 0u);
+  EXPECT_EQ(result.status, abt::ImproveStatus::budget_spent);
+  EXPECT_TRUE(Budget::until(deadline).bounded());
+}
+
+TEST(Budget, ADeadlineCombinesWithEpisodesAndAStopToken) {
+  const auto far = std::chrono::steady_clock::now() + std::chrono::hours(1);
+  Solver<Coin> solver(Coin{}, seeded(27));
+  Budget episodes = Budget::until(far);
+  episodes.max_episodes = 40;
+  auto result = solver.improve(episodes);
+  EXPECT_EQ(result.episodes, 40u);
+  EXPECT_EQ(result.status, abt::ImproveStatus::budget_spent);
+
+  std::stop_source source;
+  Budget stoppable = Budget::until(far).with_stop(source.get_token());
+  stoppable.max_episodes = 40;
+  EXPECT_EQ(solver.improve(stoppable).episodes, 40u) << "a stop not requested ends nothing";
+  source.request_stop();
+  result = solver.improve(stoppable);
+  EXPECT_EQ(result.episodes, 0u);
+  EXPECT_EQ(result.status, abt::ImproveStatus::stopped);
 }
 
 TEST(Budget, UnboundedBudgetIsRefused) {

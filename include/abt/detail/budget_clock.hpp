@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cstddef>
 #include <ctime>
+#include <optional>
 
 #include "abt/budget.hpp"
 
@@ -19,18 +20,22 @@ class BudgetClock {
  public:
   /// Starts the clocks of `budget` now.
   explicit BudgetClock(const Budget& budget)
-      : timed_(budget.wall_time.count() > 0 || budget.cpu_time.count() > 0),
+      : timed_(budget.wall_time.count() > 0 || budget.cpu_time.count() > 0 ||
+               budget.deadline.has_value()),
         wall_limit_(std::chrono::duration<double>(budget.wall_time).count()),
         cpu_limit_(std::chrono::duration<double>(budget.cpu_time).count()),
+        deadline_(budget.deadline),
         wall_start_(std::chrono::steady_clock::now()),
         cpu_start_(std::clock()) {}
 
   /// Whether a time limit of the budget has been reached (never, for a budget
-  /// without one).
+  /// without one). The first call reads the clocks: a deadline already past
+  /// has expired before any episode.
   bool expired() {
     if (!timed_ || until_check_-- != 0) return false;
-    const double wall =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
+    const auto wall_now = std::chrono::steady_clock::now();
+    if (deadline_ && wall_now >= *deadline_) return true;
+    const double wall = std::chrono::duration<double>(wall_now - wall_start_).count();
     if (wall_limit_ > 0.0 && wall >= wall_limit_) return true;
     double now = wall;
     if (cpu_limit_ > 0.0) {
@@ -49,6 +54,7 @@ class BudgetClock {
   bool timed_;
   double wall_limit_;  ///< seconds; 0: none
   double cpu_limit_;   ///< seconds; 0: none
+  std::optional<std::chrono::steady_clock::time_point> deadline_;
   std::chrono::steady_clock::time_point wall_start_;
   std::clock_t cpu_start_;
   std::size_t stride_ = 1;
