@@ -259,25 +259,6 @@ std::string_view name_of(LeafValuation leaf) {
   return "?";
 }
 
-std::string_view name_of(EpisodeEnd end) {
-  switch (end) {
-    case EpisodeEnd::terminal: return "terminal";
-    case EpisodeEnd::max_steps: return "max_steps";
-    case EpisodeEnd::depleted: return "depleted";
-    case EpisodeEnd::no_action: return "no_action";
-  }
-  return "?";
-}
-
-std::string_view name_of(ChangeHandling how) {
-  switch (how) {
-    case ChangeHandling::repair: return "repair";
-    case ChangeHandling::replay: return "replay";
-    case ChangeHandling::rebuild: return "rebuild";
-  }
-  return "?";
-}
-
 std::string problem_label(const BenchConfig& config) {
   if (!config.file_path.empty()) {
     const std::string name = std::filesystem::path(config.file_path).filename().string();

@@ -130,9 +130,9 @@ struct Settings {
 
 [[nodiscard]] std::string to_string(Size size);  ///< "7,8"
 [[nodiscard]] std::string_view name_of(Clock clock);
+/// --leaf's spelling ("auto", "heuristic", "rollout"). The core's enums are
+/// printed with the core's abt::to_string.
 [[nodiscard]] std::string_view name_of(LeafValuation leaf);
-[[nodiscard]] std::string_view name_of(EpisodeEnd end);
-[[nodiscard]] std::string_view name_of(ChangeHandling how);  ///< "repair", "replay", "rebuild"
 
 /// "rocksample(7,8)", "file tiger.95.POMDP" (the file's name without its
 /// folder), or just the name for a problem without a size or file.

@@ -346,7 +346,7 @@ std::string render_runs(std::span<const RunFigures> runs, Clock clock, bool with
                                     format_fixed(f.discounted_return, 2),
                                     format_fixed(f.undiscounted_return, 2),
                                     std::to_string(f.steps),
-                                    std::string(name_of(f.end)),
+                                    std::string(abt::to_string(f.end)),
                                     format_rate(1e3 * ratio(seconds, static_cast<double>(f.steps))),
                                     format_rate(ratio(static_cast<double>(f.episodes), seconds)),
                                     format_rate(ratio(static_cast<double>(f.model_steps), seconds)),
@@ -389,7 +389,7 @@ nlohmann::json run_record(const BenchConfig& config, const Settings& settings,
   };
   if (!config.changes_path.empty()) {
     options["changes_file"] = config.changes_path;
-    options["change_handling"] = name_of(config.change_handling);
+    options["change_handling"] = abt::to_string(config.change_handling);
   }
   const double seconds = seconds_on(f, config.clock);
   const auto steps = static_cast<double>(f.steps);
@@ -397,7 +397,7 @@ nlohmann::json run_record(const BenchConfig& config, const Settings& settings,
       {"discounted_return", f.discounted_return},
       {"undiscounted_return", f.undiscounted_return},
       {"steps", f.steps},
-      {"end", name_of(f.end)},
+      {"end", abt::to_string(f.end)},
       {"episodes", f.episodes},
       {"model_steps", f.model_steps},
       {"plan_cpu_seconds", f.plan_cpu_seconds},

@@ -293,7 +293,6 @@ TEST(BenchSettings, OverridesAndTimeBudgets) {
 TEST(BenchOptions, Names) {
   EXPECT_EQ(name_of(Clock::cpu), "cpu");
   EXPECT_EQ(name_of(abt::LeafValuation::automatic), "auto");
-  EXPECT_EQ(name_of(abt::EpisodeEnd::no_action), "no_action");
   EXPECT_EQ(to_string(Size{11, 11}), "11,11");
 }
 

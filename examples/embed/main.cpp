@@ -107,15 +107,6 @@ const char* name(Action a) {
   constexpr std::array kNames{"left", "right", "wait", "dock"};
   return kNames[static_cast<std::size_t>(a)];
 }
-const char* name(abt::UpdateStatus s) {
-  constexpr std::array kNames{"ok", "replenished", "short_of_particles", "unseen_observation",
-                              "depleted"};
-  return kNames[static_cast<std::size_t>(s)];
-}
-const char* name(abt::ImproveStatus s) {
-  constexpr std::array kNames{"budget_spent", "stopped", "no_particles"};
-  return kNames[static_cast<std::size_t>(s)];
-}
 
 // The robot itself. On hardware these calls are the drivers; here the robot is
 // simulated with the model's own physics and noise, from its own random stream.
@@ -248,12 +239,12 @@ int run(const Options& opt) {
     // 1. Sense, and tell the solver what the last action led to. (Cycle 0 has
     // no last action: the solver starts at its initial belief.)
     char sensed[8] = "-";
-    const char* belief = "initial";
+    std::string_view belief = "initial";
     if (last) {
       const int reading = robot.read_range_sensor();
       std::snprintf(sensed, sizeof sensed, "%d", reading);
       const abt::UpdateResult u = solver.update(*last, reading);
-      belief = name(u.status);
+      belief = abt::to_string(u.status);
       switch (u.status) {
         case abt::UpdateStatus::ok:
         case abt::UpdateStatus::replenished:
@@ -300,10 +291,12 @@ int run(const Options& opt) {
     ++cycles;
     kept += in_time ? 1 : 0;
     longest_ms = std::max(longest_ms, cycle_ms);
+    const std::string_view plan = abt::to_string(planned.status);
     std::printf(
-        "cycle %2d  sensor %-2s  update %-18s  improve %-12s %7zu episodes %6.1f ms  -> %-5s  "
+        "cycle %2d  sensor %-2s  update %-18.*s  improve %-12.*s %7zu episodes %6.1f ms  -> %-5s  "
         "cycle %6.1f ms %s\n",
-        cycle, sensed, belief, name(planned.status), planned.episodes, plan_ms, name(action),
+        cycle, sensed, static_cast<int>(belief.size()), belief.data(),
+        static_cast<int>(plan.size()), plan.data(), planned.episodes, plan_ms, name(action),
         cycle_ms, in_time ? "kept" : "MISSED");
     std::fflush(stdout);
     if (robot.docked() || stopped_in >= 0) break;

@@ -50,6 +50,7 @@
 #include <concepts>
 #include <cstddef>
 #include <cstdint>
+#include <string_view>
 
 #include "abt/model.hpp"
 #include "abt/random.hpp"
@@ -161,6 +162,17 @@ enum class ChangeHandling {
   /// the state it started from (deleted ones replaced).
   rebuild,
 };
+
+/// The enumerator's name ("invalid" for other values), as for the solver's
+/// status enums.
+[[nodiscard]] constexpr std::string_view to_string(ChangeHandling how) {
+  switch (how) {
+    case ChangeHandling::repair: return "repair";
+    case ChangeHandling::replay: return "replay";
+    case ChangeHandling::rebuild: return "rebuild";
+  }
+  return "invalid";
+}
 
 /// What one `apply_changes` call did.
 struct ChangeResult {

@@ -20,6 +20,7 @@
 #include <ctime>
 #include <span>
 #include <string>
+#include <string_view>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -48,6 +49,18 @@ enum class EpisodeEnd {
   depleted,   ///< the solver lost every particle consistent with the history
   no_action,  ///< the solver had no action to offer (no episode fitted the budget)
 };
+
+/// The enumerator's name ("invalid" for other values), as for the solver's
+/// status enums.
+[[nodiscard]] constexpr std::string_view to_string(EpisodeEnd end) {
+  switch (end) {
+    case EpisodeEnd::terminal: return "terminal";
+    case EpisodeEnd::max_steps: return "max_steps";
+    case EpisodeEnd::depleted: return "depleted";
+    case EpisodeEnd::no_action: return "no_action";
+  }
+  return "invalid";
+}
 
 /// What happened at one step of an episode.
 struct StepRecord {

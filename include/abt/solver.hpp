@@ -39,6 +39,7 @@
 #include <optional>
 #include <ranges>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -79,6 +80,18 @@ enum class LeafValuation {
   rollout,    ///< simulate the rollout policy (the model's, or uniform random)
 };
 
+/// The enumerator's name, for logs and reports ("invalid" for a value outside
+/// the enumeration). Each of the core's enums has its `to_string`: these,
+/// `ChangeHandling` (abt/change.hpp) and `EpisodeEnd` (abt/simulate.hpp).
+[[nodiscard]] constexpr std::string_view to_string(LeafValuation leaf) {
+  switch (leaf) {
+    case LeafValuation::automatic: return "automatic";
+    case LeafValuation::heuristic: return "heuristic";
+    case LeafValuation::rollout: return "rollout";
+  }
+  return "invalid";
+}
+
 struct SolverOptions {
   /// c in UCB1: mean Q + c * sqrt(ln N / n). Scale it to the reward range.
   double exploration = 1.0;
@@ -104,6 +117,15 @@ enum class ImproveStatus {
   no_particles,  ///< the current belief is empty (after a depletion)
 };
 
+[[nodiscard]] constexpr std::string_view to_string(ImproveStatus status) {
+  switch (status) {
+    case ImproveStatus::budget_spent: return "budget_spent";
+    case ImproveStatus::stopped: return "stopped";
+    case ImproveStatus::no_particles: return "no_particles";
+  }
+  return "invalid";
+}
+
 struct ImproveResult {
   std::size_t episodes = 0;
   std::size_t model_steps = 0;  ///< calls of the model's step(), rollouts included
@@ -118,6 +140,17 @@ enum class UpdateStatus {
                        ///< (`UpdateResult::particles` says how many)
   depleted,            ///< no state consistent with the observation was found
 };
+
+[[nodiscard]] constexpr std::string_view to_string(UpdateStatus status) {
+  switch (status) {
+    case UpdateStatus::ok: return "ok";
+    case UpdateStatus::replenished: return "replenished";
+    case UpdateStatus::short_of_particles: return "short_of_particles";
+    case UpdateStatus::unseen_observation: return "unseen_observation";
+    case UpdateStatus::depleted: return "depleted";
+  }
+  return "invalid";
+}
 
 struct UpdateResult {
   UpdateStatus status = UpdateStatus::ok;
@@ -239,6 +272,7 @@ class Solver {
   UpdateResult update(const Action& action, const Observation& observation) {
     const Key key = search_.key_of(observation);
     const std::uint32_t child = tree().find_child(action, key);
+    // The old root's states, taken before it goes: the prior for replenishment.
     const std::vector<State> previous =
         detail::replenishment_prior(search_, options_.min_particles);
 
