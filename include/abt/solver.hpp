@@ -432,7 +432,7 @@ class Solver {
   }
 
   /// What the episodes take from the options (the model's discount known).
-  detail::SearchSettings settings() const {
+  detail::EpisodeSettings settings() const {
     std::size_t limit = options_.max_depth;
     if (options_.discount_cutoff > 0.0 && search_.discount < 1.0) {
       const double d = std::ceil(std::log(options_.discount_cutoff) / std::log(search_.discount));

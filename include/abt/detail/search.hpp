@@ -31,7 +31,7 @@
 namespace abt::detail {
 
 /// What the episodes take from `SolverOptions`, in their own terms.
-struct SearchSettings {
+struct EpisodeSettings {
   double exploration = 1.0;
   std::size_t depth_limit = 90;  ///< max_depth, shortened by the discount cutoff
   std::size_t rollout_depth = 90;
@@ -54,7 +54,7 @@ struct Search {
   Model model;
   Rng rng;
   double discount = 1.0;
-  SearchSettings settings;
+  EpisodeSettings settings;
   /// The root is the initial belief (no update yet): root states are drawn
   /// from the model's initial distribution rather than from the particles.
   bool at_initial_belief = true;
