@@ -107,15 +107,6 @@ const char* name(Action a) {
   constexpr std::array kNames{"left", "right", "wait", "dock"};
   return kNames[static_cast<std::size_t>(a)];
 }
-const char* name(abt::UpdateStatus s) {
-  constexpr std::array kNames{"ok", "replenished", "short_of_particles", "unseen_observation",
-                              "depleted"};
-  return kNames[static_cast<std::size_t>(s)];
-}
-const char* name(abt::ImproveStatus s) {
-  constexpr std::array kNames{"budget_spent", "stopped", "no_particles"};
-  return kNames[static_cast<std::size_t>(s)];
-}
 
 // The robot itself. On hardware these calls are the drivers; here the robot is
 // simulated with the model's own physics and noise, from its own random stream.
@@ -248,12 +239,12 @@ int run(const Options& opt) {
     // 1. Sense, and tell the solver what the last action led to. (Cycle 0 has
     // no last action: the solver starts at its initial belief.)
     char sensed[8] = "-";
-    const char* belief = "initial";
+    std::string_view belief = "initial";
     if (last) {
       const int reading = robot.read_range_sensor();
       std::snprintf(sensed, sizeof sensed, "%d", reading);
       const abt::UpdateResult u = solver.update(*last, reading);
-      belief = name(u.status);
+      belief = abt::to_string(u.status);
       switch (u.status) {
         case abt::UpdateStatus::ok:
         case abt::UpdateStatus::replenished:
@@ -273,19 +264,12 @@ int run(const Options& opt) {
       }
     }
 
-    // 2. Plan for what is left of the cycle, minus the margin. A wall budget of
-    // zero would mean "no limit", so with no time left the loop skips planning.
-    abt::ImproveResult planned;
-    const char* plan = "no time left";
-    const auto left =
-        std::chrono::duration_cast<std::chrono::nanoseconds>(deadline - margin - Clock::now());
+    // 2. Plan until the cycle's deadline, less the margin. With no time left
+    // (a deadline already past) improve() runs no episode.
+    abt::Budget budget = opt.episodes > 0 ? abt::Budget::episodes(opt.episodes)
+                                          : abt::Budget::until(deadline - margin);
     const auto plan_start = Clock::now();
-    if (opt.episodes > 0 || left.count() > 0) {
-      abt::Budget budget =
-          opt.episodes > 0 ? abt::Budget::episodes(opt.episodes) : abt::Budget::wall(left);
-      planned = solver.improve(budget.with_stop(abort.get_token()));
-      plan = name(planned.status);
-    }
+    const abt::ImproveResult planned = solver.improve(budget.with_stop(abort.get_token()));
     const double plan_ms = Ms(Clock::now() - plan_start).count();
 
     // 3. Act. The solver may have nothing to offer (no episode ran from this
@@ -307,11 +291,13 @@ int run(const Options& opt) {
     ++cycles;
     kept += in_time ? 1 : 0;
     longest_ms = std::max(longest_ms, cycle_ms);
+    const std::string_view plan = abt::to_string(planned.status);
     std::printf(
-        "cycle %2d  sensor %-2s  update %-18s  improve %-12s %7zu episodes %6.1f ms  -> %-5s  "
+        "cycle %2d  sensor %-2s  update %-18.*s  improve %-12.*s %7zu episodes %6.1f ms  -> %-5s  "
         "cycle %6.1f ms %s\n",
-        cycle, sensed, belief, plan, planned.episodes, plan_ms, name(action), cycle_ms,
-        in_time ? "kept" : "MISSED");
+        cycle, sensed, static_cast<int>(belief.size()), belief.data(),
+        static_cast<int>(plan.size()), plan.data(), planned.episodes, plan_ms, name(action),
+        cycle_ms, in_time ? "kept" : "MISSED");
     std::fflush(stdout);
     if (robot.docked() || stopped_in >= 0) break;
 
