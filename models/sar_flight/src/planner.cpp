@@ -79,7 +79,7 @@ SearchPlanner::StepResult AbtPlanner::step(Move action, const SearchObservation&
   const WallClock::time_point update_start = WallClock::now();
   auto start = update_start;
   const UpdateResult update = solver.update(action, o);
-  result.update = detail::update_name(update.status);
+  result.update = std::string(to_string(update.status));
   result.particles = update.particles;
   result.update_ms = ms_between(start, WallClock::now());
   if (update.status == UpdateStatus::depleted) {
@@ -97,10 +97,12 @@ SearchPlanner::StepResult AbtPlanner::step(Move action, const SearchObservation&
   // (planning gets what the update and the repair left of it); either way
   // planning ends by the deadline.
   if (budget.step_wall.count() > 0) deadline = std::min(deadline, update_start + budget.step_wall);
-  const WallClock::time_point now = WallClock::now();
-  if (stop.stop_requested() || now >= deadline) return result;
-  Budget plan = Budget::episodes(budget.step_wall.count() > 0 ? 0 : budget.step_episodes);
-  if (deadline != WallClock::time_point::max()) plan.wall_time = deadline - now;
+  if (stop.stop_requested() || WallClock::now() >= deadline) return result;
+  Budget plan = budget.step_wall.count() > 0 ? Budget::until(deadline)
+                                             : Budget::episodes(budget.step_episodes);
+  if (budget.step_wall.count() == 0 && deadline != WallClock::time_point::max()) {
+    plan.deadline = deadline;
+  }
   result.episodes = solver.improve(plan.with_stop(std::move(stop))).episodes;
   return result;
 }

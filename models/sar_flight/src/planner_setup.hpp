@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
-#include <string_view>
 #include <vector>
 
 #include "abt/sar/flight/flight.hpp"
@@ -28,23 +27,6 @@ inline SolverOptions planner_options(const sar::PlannerBudget& budget, std::uint
   options.replenish_attempts_per_particle = 10;
   options.seed = seed;
   return options;
-}
-
-/// An update's status as the records write it.
-inline std::string_view update_name(UpdateStatus status) {
-  switch (status) {
-    case UpdateStatus::ok:
-      return "ok";
-    case UpdateStatus::replenished:
-      return "replenished";
-    case UpdateStatus::short_of_particles:
-      return "short of particles";
-    case UpdateStatus::unseen_observation:
-      return "unseen observation";
-    case UpdateStatus::depleted:
-      return "depleted";
-  }
-  return "?";
 }
 
 /// The share of the root belief's particles without a victim.
