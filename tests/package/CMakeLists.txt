@@ -97,7 +97,7 @@ if(ABT_INSTALL)
   set_tests_properties(package.find_package PROPERTIES
     FIXTURES_REQUIRED abt_package_installed
     LABELS package
-    TIMEOUT 600)
+    TIMEOUT 1200)
 else()
   message(STATUS "abt: ABT_INSTALL is OFF, so the find_package consumer test is skipped")
 endif()
@@ -116,6 +116,8 @@ add_test(NAME package.add_subdirectory
       "-DABT_EXPECT_SAR=${_abt_expect_sar}"
       "-DABT_EXPECT_SUPPORT=${_abt_expect_support}"
     --test-command ${_abt_pkg_run})
+# It builds abt's libraries again inside the consumer (nine targets since the
+# SAR plugin's split): 600 s was seen to run out on a loaded 2-core machine.
 set_tests_properties(package.add_subdirectory PROPERTIES
   LABELS package
-  TIMEOUT 600)
+  TIMEOUT 1200)
