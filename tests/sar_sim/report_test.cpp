@@ -700,7 +700,7 @@ TEST(ReportRunJson, NoVictimAndNoTimeAreNull) {
 }
 
 TEST(ReportRunJson, JsonLinesHoldOneRunLogALine) {
-  const Scenario scenario = field_trial();
+  const SimScenario scenario = field_trial();
   RunRecord a = run(FlightMode::hybrid, "L1", 1, kL1, {report(20.4, 8.3, 0.88, 3, 88.5)});
   a.end_reason = "a \"quoted\"\nreason";
   const RunRecord b = run(FlightMode::mission, "L2", 2, kL2, {});
