@@ -19,7 +19,7 @@ cmake --build "$build_dir" --parallel "$jobs"
 
 program="$build_dir/examples/sar-mission/sar-mission"
 if [[ ! -x "$program" ]]; then
-  echo "demo: $program was not built (are ABT_BUILD_SAR, ABT_BUILD_EXAMPLES and ABT_BUILD_BENCHMARKS on?)" >&2
+  echo "demo: $program was not built (are ABT_BUILD_SAR and ABT_BUILD_EXAMPLES on?)" >&2
   exit 1
 fi
 
