@@ -23,12 +23,15 @@ if(TARGET sar-mission)
     COMMAND sar-mission plan --out "${_sar_out}/survey.plan")
   set_tests_properties(examples.sar_mission.plan PROPERTIES
     PASS_REGULAR_EXPRESSION "10 waypoints, 330\\.9 m at 16\\.0 m")
-  # onboard: the ROS node's loop against the simulated UAV; the built-in
-  # configuration confirms the victim at L1 (seed 1).
+  # onboard: the flight controller as the ROS node flies it, against the
+  # simulated UAV; with the built-in configuration it reports the victim at
+  # L1 (seed 1) and, as in the paper's hybrid mode, flies the survey to its
+  # end. (No ';' in these patterns: ctest splits the property's value there
+  # into patterns of which any one would do.)
   add_test(NAME examples.sar_mission.onboard
     COMMAND sar-mission onboard --site L1 --seed 1 --out "${_sar_out}/onboard")
   set_tests_properties(examples.sar_mission.onboard PROPERTIES
-    PASS_REGULAR_EXPRESSION "hybrid mode, victim L1.*; confirmed\n.*0 late.*faults: none.*[0-2]\.[0-9] m from the truth.*run\.json")
+    PASS_REGULAR_EXPRESSION "hybrid mode, victim L1.*frames. survey complete\n.*0 late.*faults: none.*[0-2]\.[0-9] m from the truth.*run\.json")
   file(WRITE "${_sar_out}/bad-onboard.yaml" "onboard:\n  step_deadline_ms: 0\n")
   add_test(NAME examples.sar_mission.onboard_bad_config
     COMMAND sar-mission onboard --config "${_sar_out}/bad-onboard.yaml")
@@ -50,7 +53,7 @@ if(TARGET abt-embed)
   add_test(NAME examples.embed.docks
     COMMAND abt-embed --episodes 2000 --seed 3 --period-ms 20 --cycles 40)
   set_tests_properties(examples.embed.docks PROPERTIES
-    PASS_REGULAR_EXPRESSION "cycle  6  sensor 8 .*-> dock .*\nembed: docked at the charger in cycle 6, 0 bumps; 7 cycles, deadline kept in [0-9]+, missed in [0-9]+")
+    PASS_REGULAR_EXPRESSION "cycle  6  sensor 8 .*-> dock .*\nembed: docked at the charger in cycle 6, 0 bumps. 7 cycles, deadline kept in [0-9]+, missed in [0-9]+")
   # The operator thread presses abort after one cycle: improve() reports stopped.
   add_test(NAME examples.embed.abort
     COMMAND abt-embed --episodes 2000 --seed 3 --period-ms 50 --abort-after 1)
@@ -60,7 +63,7 @@ if(TARGET abt-embed)
   # with the summary.
   add_test(NAME examples.embed.deadline COMMAND abt-embed --cycles 3 --period-ms 20 --seed 3)
   set_tests_properties(examples.embed.deadline PROPERTIES
-    PASS_REGULAR_EXPRESSION "embed: [^\n]*; [1-3] cycles, deadline kept in [0-3], missed in [0-3], longest cycle [0-9.]+ ms of 20 ms")
+    PASS_REGULAR_EXPRESSION "embed: [^\n]*. [1-3] cycles, deadline kept in [0-3], missed in [0-3], longest cycle [0-9.]+ ms of 20 ms")
   add_test(NAME examples.embed.bad_value COMMAND abt-embed --cycles zero)
   set_tests_properties(examples.embed.bad_value PROPERTIES
     PASS_REGULAR_EXPRESSION "abt-embed: --cycles needs a whole number from 1 to 1000000, got \"zero\"")
