@@ -98,11 +98,9 @@ SearchPlanner::StepResult AbtPlanner::step(Move action, const SearchObservation&
   // planning ends by the deadline.
   if (budget.step_wall.count() > 0) deadline = std::min(deadline, update_start + budget.step_wall);
   if (stop.stop_requested() || WallClock::now() >= deadline) return result;
-  Budget plan = budget.step_wall.count() > 0 ? Budget::until(deadline)
-                                             : Budget::episodes(budget.step_episodes);
-  if (budget.step_wall.count() == 0 && deadline != WallClock::time_point::max()) {
-    plan.deadline = deadline;
-  }
+  // Episodes count only without a wall budget; the deadline bounds both.
+  Budget plan = Budget::episodes(budget.step_wall.count() > 0 ? 0 : budget.step_episodes);
+  if (deadline != WallClock::time_point::max()) plan.deadline = deadline;
   result.episodes = solver.improve(plan.with_stop(std::move(stop))).episodes;
   return result;
 }
