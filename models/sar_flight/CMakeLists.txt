@@ -42,6 +42,7 @@ add_library(abt_sar_flight STATIC
   src/lawnmower.cpp
   src/onboard_config.cpp
   src/planner.cpp
+  src/preset.cpp
   src/qgc_plan.cpp
   src/scenario.cpp
   src/vehicle.cpp

@@ -11,6 +11,9 @@ abt_add_gtest(NAME abt_sar_sim_tests
     mission_test.cpp
     evaluation_test.cpp
     report_test.cpp
+    shipped_scenarios_test.cpp
   LIBS abt::sar_sim
   LABELS simulator)
 target_include_directories(abt_sar_sim_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/..")
+target_compile_definitions(abt_sar_sim_tests PRIVATE
+  ABT_SAR_FLIGHT_DIR="${PROJECT_SOURCE_DIR}/models/sar_flight")
