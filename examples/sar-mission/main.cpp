@@ -24,6 +24,7 @@
 
 #include "abt/sar/flight/lawnmower.hpp"
 #include "abt/sar/flight/onboard_config.hpp"
+#include "abt/sar/flight/preset.hpp"
 #include "abt/sar/flight/scenario.hpp"
 #include "abt/sar/sim/evaluation.hpp"
 #include "abt/sar/sim/mission.hpp"
@@ -58,6 +59,7 @@ struct Options {
   double exploration = PlannerBudget{}.exploration;
   std::size_t threads = 0;
   std::vector<std::size_t> particle_steps;
+  std::string preset = "revised";
   std::optional<double> threshold;
   std::optional<std::size_t> inspection_steps;
   bool no_progress = false;
@@ -66,16 +68,7 @@ struct Options {
 };
 
 SimScenario load(const Options& o) {
-  SimScenario scenario = o.scenario.empty() ? default_sim_scenario() : load_sim_scenario(o.scenario);
-  if (o.threshold) {
-    if (!(*o.threshold > scenario.settings.zeta_min && *o.threshold <= 1.0)) {
-      throw UsageError("--threshold " + abt::support::format_number(*o.threshold) +
-                       ": must be above planner.zeta_min (" +
-                       abt::support::format_number(scenario.settings.zeta_min) + ") and at most 1");
-    }
-    scenario.settings.threshold = *o.threshold;
-  }
-  return scenario;
+  return o.scenario.empty() ? default_sim_scenario() : load_sim_scenario(o.scenario);
 }
 
 /// The detector profile and the payload it runs on: `thermal` swaps the
@@ -89,9 +82,20 @@ DetectorProfile detector_for(const Options& o, Scenario& scenario) {
   return profile;
 }
 
+/// The detector, the planner preset for its payload, then --threshold.
 MissionSettings mission_settings(const Options& o, Scenario& scenario) {
   MissionSettings s;
   s.detector = detector_for(o, scenario);
+  scenario.settings =
+      preset_settings(scenario.settings, s.detector, parse_planner_preset(o.preset, "--preset"));
+  if (o.threshold) {
+    if (!(*o.threshold > scenario.settings.zeta_min && *o.threshold <= 1.0)) {
+      throw UsageError("--threshold " + abt::support::format_number(*o.threshold) +
+                       ": must be above planner.zeta_min (" +
+                       abt::support::format_number(scenario.settings.zeta_min) + ") and at most 1");
+    }
+    scenario.settings.threshold = *o.threshold;
+  }
   s.planner.step_episodes = o.step_episodes;
   s.planner.boot_episodes = o.boot_episodes;
   s.planner.step_wall = std::chrono::milliseconds(std::llround(o.step_wall_ms));
@@ -188,8 +192,9 @@ int run_command(const Options& o) {
       write_file(dir, "run.json", [&](std::ostream& s) { write_run_json(s, scenario, run); }));
 
   std::cout << "sar-mission run: " << scenario.name << ", " << to_string(run.mode)
-            << " mode, victim " << site << ", detector " << settings.detector.name << ", seed "
-            << o.seed << "\n";
+            << " mode, victim " << site << ", detector " << settings.detector.name << ", preset "
+            << o.preset << " (zeta " << fmt(scenario.settings.threshold, 2) << "), seed " << o.seed
+            << "\n";
   std::cout << "  flight " << fmt(run.flight_time, 1) << " s, " << fmt(run.distance, 1) << " m, "
             << run.frames << " frames, mean wind " << fmt(run.mean_wind * 3.6, 1) << " km/h; "
             << run.end_reason << "\n";
@@ -261,7 +266,8 @@ int evaluate_command(const Options& o) {
             << " s ("
             << (plan.threads == 0 ? std::string("all cores")
                                   : std::to_string(plan.threads) + " threads")
-            << "); planning " << settings.planner.step_episodes << " episodes a step\n";
+            << "); planning " << settings.planner.step_episodes << " episodes a step, preset "
+            << o.preset << ", zeta " << fmt(scenario.settings.threshold, 2) << "\n";
   std::cout << "  wrote:\n";
   for (const fs::path& p : written) std::cout << "    " << p.string() << "\n";
   return 0;
@@ -411,9 +417,14 @@ int main(int argc, char** argv) {
                     "Boot planning against the wall clock (ms) instead");
     cmd->add_option("--exploration", o.exploration, "UCB exploration constant")
         ->capture_default_str();
-    cmd->add_option(
-        "--threshold", o.threshold,
-        "Confirmation threshold zeta (default: the scenario's planner.threshold, 0.85)");
+    cmd->add_option("--preset", o.preset,
+                    "Planner preset: revised (this project's) or paper (Sandino et al.'s "
+                    "configuration, for the paper's tables)")
+        ->check(CLI::IsMember({"revised", "paper"}))
+        ->capture_default_str();
+    cmd->add_option("--threshold", o.threshold,
+                    "Confirmation threshold zeta (default: the detector's under --preset "
+                    "revised, the scenario's planner.threshold under paper)");
     cmd->add_option("--inspection-steps", o.inspection_steps,
                     "Hybrid: the most planner steps of one inspection (default 30)");
     cmd->add_option("--survey-plan", o.survey_plan,

@@ -63,7 +63,10 @@ target_link_libraries(abt_sar_flight
           $<BUILD_INTERFACE:abt_warnings> $<BUILD_INTERFACE:abt_sanitize>)
 
 if(ABT_INSTALL)
-  install(FILES "${CMAKE_CURRENT_SOURCE_DIR}/scenarios/paper_field_trial.yaml"
+  install(FILES
+    "${CMAKE_CURRENT_SOURCE_DIR}/scenarios/paper_field_trial.yaml"
+    "${CMAKE_CURRENT_SOURCE_DIR}/scenarios/rotated_paddock.yaml"
+    "${CMAKE_CURRENT_SOURCE_DIR}/scenarios/l_shaped_field.yaml"
     DESTINATION "${CMAKE_INSTALL_DATADIR}/abt/scenarios"
     COMPONENT abt_development)
   install(FILES

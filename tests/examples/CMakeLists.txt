@@ -13,7 +13,7 @@ if(TARGET sar-mission)
     COMMAND sar-mission run --mode hybrid --site L1 --seed 2 --episodes 300
             --boot-episodes 2000 --out "${_sar_out}/run")
   set_tests_properties(examples.sar_mission.run PROPERTIES
-    PASS_REGULAR_EXPRESSION "hybrid mode, victim L1.*survey complete.*run\\.json")
+    PASS_REGULAR_EXPRESSION "hybrid mode, victim L1, detector rgb-mobilenet-ssd, preset revised \\(zeta 0\\.60\\).*survey complete.*run\\.json")
   add_test(NAME examples.sar_mission.evaluate
     COMMAND sar-mission evaluate --runs 2 --mode mission,hybrid --site L1,L2 --episodes 200
             --boot-episodes 1000 --out "${_sar_out}/evaluate")
@@ -37,6 +37,15 @@ if(TARGET sar-mission)
     COMMAND sar-mission onboard --config "${_sar_out}/bad-onboard.yaml")
   set_tests_properties(examples.sar_mission.onboard_bad_config PROPERTIES
     PASS_REGULAR_EXPRESSION "bad-onboard\.yaml:2:21: onboard\.step_deadline_ms: must be at least 1, got 0")
+  # The paper's preset, for its tables: its zeta, not the detector's.
+  add_test(NAME examples.sar_mission.paper_preset
+    COMMAND sar-mission run --mode hybrid --site L2 --preset paper --episodes 300
+            --boot-episodes 2000 --out "${_sar_out}/paper")
+  set_tests_properties(examples.sar_mission.paper_preset PROPERTIES
+    PASS_REGULAR_EXPRESSION "detector rgb-mobilenet-ssd, preset paper \\(zeta 0\\.85\\)")
+  add_test(NAME examples.sar_mission.bad_preset COMMAND sar-mission run --preset best)
+  set_tests_properties(examples.sar_mission.bad_preset PROPERTIES
+    PASS_REGULAR_EXPRESSION "--preset: best not in \\{revised,paper\\}")
   add_test(NAME examples.sar_mission.bad_mode COMMAND sar-mission run --mode survey)
   set_tests_properties(examples.sar_mission.bad_mode PROPERTIES
     PASS_REGULAR_EXPRESSION "unknown flight mode \"survey\"")

@@ -11,6 +11,7 @@ abt_add_gtest(NAME abt_sar_flight_tests
     lawnmower_test.cpp
     guard_test.cpp
     onboard_config_test.cpp
+    preset_test.cpp
   LIBS abt::sar_flight
   LABELS flight)
 target_include_directories(abt_sar_flight_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/..")

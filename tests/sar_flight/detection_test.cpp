@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -59,7 +61,28 @@ TEST(DetectorProfile, ShippedFilesAreTheBuiltIns) {
     EXPECT_EQ(file.look_alike.points, builtin.look_alike.points);
     EXPECT_EQ(file.frame_rate, builtin.frame_rate);
     EXPECT_EQ(file.spurious_rate, builtin.spurious_rate);
+    EXPECT_EQ(file.confirmation_threshold, builtin.confirmation_threshold);
   }
+}
+
+TEST(DetectorProfile, ShippedConfirmationThresholdsFollowTheirRule) {
+  // The profiles' rule: what the detector gives over a victim in full view
+  // at its best height, in the trials' strongest wind (24 km/h: a frame
+  // keeps 70 % of its chance with the RGB shake scale, 56 % with the
+  // thermal one), rounded down to a tenth.
+  const auto rule = [](const DetectorProfile& p, double kept) {
+    double best = 0.0;
+    for (const auto& point : p.detection.points) best = std::max(best, point.second);
+    return std::floor(best * kept * 10.0 + 1e-9) / 10.0;
+  };
+  const DetectorProfile rgb = DetectorProfile::builtin("rgb");
+  const DetectorProfile thermal = DetectorProfile::builtin("thermal");
+  EXPECT_DOUBLE_EQ(rgb.confirmation_threshold, 0.6);
+  EXPECT_DOUBLE_EQ(rgb.confirmation_threshold, rule(rgb, 0.70));
+  EXPECT_DOUBLE_EQ(thermal.confirmation_threshold, 0.5);
+  EXPECT_DOUBLE_EQ(thermal.confirmation_threshold, rule(thermal, 0.56));
+  // A profile that gives none keeps the paper's zeta.
+  EXPECT_EQ(DetectorProfile{}.confirmation_threshold, 0.85);
 }
 
 TEST(DetectorProfile, ValidationNamesTheField) {
@@ -93,6 +116,10 @@ TEST(DetectorProfile, ValidationNamesTheField) {
   p = DetectorProfile::builtin("rgb");
   p.camera.clear();
   EXPECT_EQ(error_of([&] { p.validate(); }), "detector.camera: must not be empty");
+  p = DetectorProfile::builtin("rgb");
+  p.confirmation_threshold = 0.0;
+  EXPECT_EQ(error_of([&] { p.validate(); }),
+            "detector.confirmation_threshold: must be in (0, 1], got 0");
 
 }
 
@@ -132,6 +159,8 @@ TEST(DetectorProfile, ParsesAndKeepsDefaults) {
 TEST(DetectorProfile, YamlErrorsNameLineColumnAndKey) {
   EXPECT_EQ(parse_error(minimal_profile() + "spurious_rate: 2\n"),
             "test.yaml:9:16: spurious_rate: must be in [0, 1], got 2");
+  EXPECT_EQ(parse_error(minimal_profile() + "confirmation_threshold: 1.2\n"),
+            "test.yaml:9:25: confirmation_threshold: must be in (0, 1], got 1.2");
   EXPECT_EQ(parse_error(replaced(minimal_profile(), "[16, 0.4]", "[4, 0.4]")),
             "test.yaml:6:5: detection[1]: heights must increase, got 4 after 5");
   EXPECT_EQ(parse_error(replaced(minimal_profile(), "frame_rate: 10", "frame_rate: fast")),

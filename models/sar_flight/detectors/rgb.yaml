@@ -113,3 +113,16 @@ true_score_mean: 0.70
 false_score_mean: 0.55
 score_sd: 0.10
 score_threshold: 0.5
+
+# The share of a planner step's frames that confirms a victim under the
+# `revised` planner preset (the `paper` preset keeps the paper's zeta, 0.85).
+# The rule, the same for every shipped profile: what the detector gives over
+# a victim in full view at its best height in the trials' strongest wind,
+# rounded down to a tenth. Here 0.95 (at 7 m) times the 70 % of its chance a
+# frame keeps in 24 km/h (shake_scale_deg above) is 0.665: 0.6. The paper's
+# 0.85 needs a frame to keep 89 % of its chance, which only winds below
+# about 12 km/h allow, so in the stronger half of the trials' range an
+# inspection could never confirm. The worst false source stays far below
+# 0.6: the car, at 0.6 % of frames, fills 25 of a step's 41 frames with
+# probability under 1e-40.
+confirmation_threshold: 0.6

@@ -82,3 +82,13 @@ true_score_mean: 0.70
 false_score_mean: 0.55
 score_sd: 0.10
 score_threshold: 0.5
+
+# The share of a planner step's frames that confirms a victim under the
+# `revised` planner preset (the `paper` preset keeps the paper's zeta, 0.85,
+# which the paper's own thermal detector never reached: it peaked at
+# 83.33 %). The rule of rgb.yaml: what the detector gives over a victim in
+# full view at its best height in the trials' strongest wind, rounded down
+# to a tenth: 0.90 (at 5.25 m) times the 56 % of its chance a frame keeps in
+# 24 km/h is 0.504: 0.5. The cold car, at 0.05 % of frames, fills 32 of a
+# step's 63 frames with probability under 1e-80.
+confirmation_threshold: 0.5

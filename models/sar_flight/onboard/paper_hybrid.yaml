@@ -7,6 +7,7 @@
 #   sar-mission onboard --config paper_hybrid.yaml   (a dry run)
 mode: hybrid
 detector: rgb
+preset: paper          # the paper's zeta (0.85) and reward, not this project's revision
 planner:
   boot_wall_ms: 4000
   step_wall_ms: 500

@@ -76,6 +76,10 @@ void check_profile(const DetectorProfile& p, Fail&& fail) {
   probability("false_score_mean", p.false_score_mean, "");
   non_negative("score_sd", p.score_sd);
   probability("score_threshold", p.score_threshold, "");
+  if (!(p.confirmation_threshold > 0.0 && p.confirmation_threshold <= 1.0)) {
+    fail("confirmation_threshold",
+         "must be in (0, 1], got " + detail::format_number(p.confirmation_threshold));
+  }
 }
 
 /// A list of [height, value] pairs.
@@ -109,7 +113,7 @@ DetectorProfile read_profile(const Field& doc) {
                                    "values (see models/sar_flight/detectors/rgb.yaml)");
   }
   DetectorProfile p;
-  const std::array<std::pair<const char*, double*>, 9> numbers = {{
+  const std::array<std::pair<const char*, double*>, 10> numbers = {{
       {"frame_rate", &p.frame_rate},
       {"occlusion_exponent", &p.occlusion_exponent},
       {"shake_scale_deg", &p.shake_scale_deg},
@@ -119,10 +123,12 @@ DetectorProfile read_profile(const Field& doc) {
       {"false_score_mean", &p.false_score_mean},
       {"score_sd", &p.score_sd},
       {"score_threshold", &p.score_threshold},
+      {"confirmation_threshold", &p.confirmation_threshold},
   }};
   doc.only_keys({"name", "camera", "detection", "look_alike", "frame_rate", "occlusion_exponent",
                  "shake_scale_deg", "spurious_rate", "pixel_noise", "true_score_mean",
-                 "false_score_mean", "score_sd", "score_threshold"});
+                 "false_score_mean", "score_sd", "score_threshold",
+                 "confirmation_threshold"});
   p.name = doc.at("name").as_string();
   p.camera = doc.at("camera").as_string();
   p.detection = read_curve(doc.at("detection"));

@@ -91,12 +91,10 @@ OnboardConfig parse_onboard_config(std::string_view yaml, std::string_view sourc
                                    const std::filesystem::path& base) {
   const std::string where(source);
   const Field root(detail::load_yaml(yaml, where), where, "");
+  if (root.node().IsNull()) return default_onboard_config();
   OnboardConfig config;
-  if (root.node().IsNull()) {
-    config.scenario = default_scenario();
-    return config;
-  }
-  root.only_keys({"scenario", "mode", "detector", "seed", "planner", "hybrid", "onboard"});
+  root.only_keys(
+      {"scenario", "mode", "detector", "preset", "seed", "planner", "hybrid", "onboard"});
   if (const std::optional<Field> f = root.get("scenario")) {
     std::filesystem::path file = f->as_string();
     if (file.is_relative()) file = base / file;
@@ -134,6 +132,15 @@ OnboardConfig parse_onboard_config(std::string_view yaml, std::string_view sourc
       config.scenario.camera = *camera;
     }
   }
+  if (const std::optional<Field> f = root.get("preset")) {
+    try {
+      config.preset = parse_planner_preset(f->as_string(), "");
+    } catch (const InvalidArgument& e) {
+      f->fail(e.what());
+    }
+  }
+  config.scenario.settings =
+      preset_settings(config.scenario.settings, mission.detector, config.preset);
   if (const std::optional<Field> f = root.get("seed")) {
     const double value = f->as_number();
     if (value < 0.0 || value != std::floor(value) || value > 9.007199254740992e15) {
@@ -161,6 +168,8 @@ OnboardConfig load_onboard_config(const std::filesystem::path& path) {
 OnboardConfig default_onboard_config() {
   OnboardConfig config;
   config.scenario = default_scenario();
+  config.scenario.settings =
+      preset_settings(config.scenario.settings, config.settings.flight.detector, config.preset);
   return config;
 }
 

@@ -49,11 +49,15 @@ struct DetectorProfile {
   double false_score_mean = 0.55;
   double score_sd = 0.1;
   double score_threshold = 0.5;   ///< the detector's output threshold
+  /// The share of a planner step's frames that confirms a victim with this
+  /// detector under the `revised` planner preset (preset.hpp), in (0, 1];
+  /// the paper's zeta (0.85) unless the profile gives its own.
+  double confirmation_threshold = 0.85;
 
   /// Throws abt::InvalidArgument naming the field after `where`: a non-
   /// positive frame rate or shake scale, a probability outside [0, 1], curve
   /// heights not increasing, an empty curve, a negative or non-finite value,
-  /// an empty name or camera.
+  /// an empty name or camera, a confirmation threshold outside (0, 1].
   void validate(std::string_view where = "detector") const;
 
   /// The shipped profiles: "rgb" (MobileNet SSD on the RGB camera) and

@@ -7,6 +7,7 @@
 ///     scenario: trial.yaml      # relative to this file; omitted: the built-in
 ///     mode: hybrid              # mission | offboard | hybrid
 ///     detector: rgb             # a shipped profile, or a profile file
+///     preset: revised           # revised | paper: the planner preset (preset.hpp)
 ///     seed: 1
 ///     planner: {boot_episodes, step_episodes, boot_wall_ms, step_wall_ms,
 ///               exploration, particles, max_depth}
@@ -21,14 +22,17 @@
 #include <string_view>
 
 #include "abt/sar/flight/controller.hpp"
+#include "abt/sar/flight/preset.hpp"
 #include "abt/sar/flight/scenario.hpp"
 
 namespace abt::sar {
 
 struct OnboardConfig {
+  /// The scenario, its planner settings under `preset` for the detector.
   Scenario scenario;
   ControllerSettings settings;
   std::uint64_t seed = 1;
+  PlannerPreset preset = PlannerPreset::revised;
 };
 
 /// Reads and checks an onboard configuration file; errors name the file,

@@ -1,0 +1,46 @@
+#include "abt/sar/flight/preset.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "abt/errors.hpp"
+#include "abt/sar/detail/format.hpp"
+
+namespace abt::sar {
+
+std::string_view to_string(PlannerPreset preset) {
+  return preset == PlannerPreset::paper ? "paper" : "revised";
+}
+
+PlannerPreset parse_planner_preset(std::string_view text, std::string_view where) {
+  if (text == "paper") return PlannerPreset::paper;
+  if (text == "revised") return PlannerPreset::revised;
+  const std::string prefix = where.empty() ? "" : std::string(where) + ": ";
+  detail::raise<InvalidArgument>(prefix + "unknown planner preset '" + std::string(text) +
+                                 "' (known: revised, paper)");
+}
+
+SearchSettings preset_settings(const SearchSettings& settings, const DetectorProfile& detector,
+                               PlannerPreset preset) {
+  SearchSettings out = settings;
+  if (preset == PlannerPreset::paper) return out;
+  if (!(detector.confirmation_threshold > settings.zeta_min)) {
+    detail::raise<InvalidArgument>(
+        "detector " + detector.name + ": confirmation_threshold (" +
+        detail::format_number(detector.confirmation_threshold) +
+        ") must be above the planner's zeta_min (" + detail::format_number(settings.zeta_min) +
+        "), the least share of frames that is a detection at all");
+  }
+  out.threshold = detector.confirmation_threshold;
+  // Algorithm 1 pays at most 2 r_dtc a step over a detected victim (r_dtc
+  // and its lowness term); hovering until t_max is worth at most that times
+  // the discounted number of steps, 1 / (1 - gamma) for any horizon.
+  RewardConstants& k = out.reward;
+  const double steps = std::ceil(out.max_time / out.time_step);
+  const double horizon = out.discount < 1.0 ? 1.0 / (1.0 - out.discount) : steps;
+  k.confirmation = std::max(k.confirmation, 2.0 * std::abs(k.detection) * horizon);
+  return out;
+}
+
+}  // namespace abt::sar
