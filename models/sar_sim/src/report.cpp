@@ -186,6 +186,89 @@ struct LegendEntry {
 /// A point of the picture (pixels) as the canvas takes it.
 SvgPoint pt(const Eigen::Vector2d& p) { return {p.x(), p.y()}; }
 
+/// The largest 1, 2 or 5 times a power of ten not above `target`.
+double nice_length(double target) {
+  const double power = std::pow(10.0, std::floor(std::log10(target)));
+  for (const double m : {5.0, 2.0}) {
+    if (m * power <= target) return m * power;
+  }
+  return power;
+}
+
+/// A marker of `size` pixels centred on `at` (pixels).
+void draw_marker(SvgCanvas& to, Marker kind, const Eigen::Vector2d& at, double size,
+                 const Paint& paint, std::string_view attributes) {
+  const double r = size / 2.0;
+  // A star's points alternate with its inner corners (`inner` of the radius).
+  const auto vertices = [&](std::size_t count, double inner) {
+    std::vector<SvgPoint> corners;
+    for (std::size_t i = 0; i < count; ++i) {
+      const double angle =
+          2.0 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(count);
+      const double radius = (i % 2 == 1) ? r * inner : r;
+      corners.push_back({at.x() + radius * std::sin(angle), at.y() - radius * std::cos(angle)});
+    }
+    return corners;
+  };
+  switch (kind) {
+    case Marker::dot:
+      to.circle(pt(at), r, paint, attributes);
+      break;
+    case Marker::cross: {
+      const auto corner = [&](double dx, double dy) {
+        return support::svg_number(at.x() + dx) + "," + support::svg_number(at.y() + dy);
+      };
+      to.path("M" + corner(-r, -r) + "L" + corner(r, r) + "M" + corner(-r, r) + "L" +
+                  corner(r, -r),
+              paint, attributes);
+      break;
+    }
+    case Marker::star:
+      to.polygon(vertices(10, 0.45), paint, attributes);
+      break;
+    case Marker::diamond:
+      to.polygon(vertices(4, 1.0), paint, attributes);
+      break;
+  }
+}
+
+/// A legend panel: the heading "Legend" with its baseline at `at`, a row an
+/// entry (the symbol, then the label), then a line a note; returns the
+/// bottom (the last baseline).
+double draw_legend(SvgCanvas& to, const Eigen::Vector2d& at, std::span<const LegendEntry> entries,
+                   std::span<const std::string> notes) {
+  constexpr double kLegendRow = 20.0;
+  constexpr double kNoteRow = 17.0;
+  double y = at.y();
+  to.begin_group(attr("class", "legend"));
+  to.text({at.x(), y}, "Legend", {.size = 13.0, .bold = true});
+  y += 8.0;
+  for (const LegendEntry& entry : entries) {
+    y += kLegendRow;
+    const Eigen::Vector2d centre(at.x() + 14.0, y - 4.0);
+    switch (entry.symbol) {
+      case LegendEntry::Symbol::swatch:
+        to.rect(pt(centre - Eigen::Vector2d(12.0, 7.0)), {24.0, 14.0}, entry.paint);
+        break;
+      case LegendEntry::Symbol::line:
+        to.line(pt(centre - Eigen::Vector2d(13.0, 0.0)), pt(centre + Eigen::Vector2d(13.0, 0.0)),
+                entry.paint);
+        break;
+      case LegendEntry::Symbol::marker:
+        draw_marker(to, entry.marker, centre, entry.size, entry.paint, {});
+        break;
+    }
+    to.text({at.x() + 36.0, y}, entry.label, {});
+  }
+  to.end_group();
+  y += notes.empty() ? 0.0 : 12.0;
+  for (const std::string& note : notes) {
+    y += kNoteRow;
+    to.text({at.x(), y}, note, {.fill = "#333333"});
+  }
+  return y;
+}
+
 /// A map picture in the local frame: metres to pixels, north up, with a
 /// grid, tick labels, a scale bar, a north arrow, a title and a legend panel.
 /// Shapes are given in metres, marker sizes and text in pixels; everything
@@ -242,7 +325,7 @@ class SvgMap {
 
   void marker(Marker kind, const Eigen::Vector2d& at, double size, const Paint& paint,
               std::string_view attributes = {}) {
-    marker_px(body_, kind, px(at), size, paint, attributes);
+    draw_marker(body_, kind, px(at), size, paint, attributes);
   }
 
   /// Text `offset` pixels from the map point `at`; none for an empty text.
@@ -299,17 +382,6 @@ class SvgMap {
   static constexpr double kBottom = 70.0;         ///< tick labels and the scale bar
   static constexpr double kPanelGap = 24.0;
   static constexpr double kPanelWidth = 250.0;
-  static constexpr double kLegendRow = 20.0;
-  static constexpr double kNoteRow = 17.0;
-
-  /// The largest 1, 2 or 5 times a power of ten not above `target`.
-  static double nice_length(double target) {
-    const double power = std::pow(10.0, std::floor(std::log10(target)));
-    for (const double m : {5.0, 2.0}) {
-      if (m * power <= target) return m * power;
-    }
-    return power;
-  }
 
   /// The multiples of the grid spacing in [low, high] (a multiple times the
   /// spacing, not a running sum, so that a label reads "30", not "30.000000000000004").
@@ -330,43 +402,6 @@ class SvgMap {
     pixels.reserve(points.size());
     for (const Eigen::Vector2d& p : points) pixels.push_back(pt(px(p)));
     return pixels;
-  }
-
-  /// A marker of `size` pixels centred on `at` (pixels).
-  static void marker_px(SvgCanvas& to, Marker kind, const Eigen::Vector2d& at, double size,
-                        const Paint& paint, std::string_view attributes) {
-    const double r = size / 2.0;
-    // A star's points alternate with its inner corners (`inner` of the radius).
-    const auto vertices = [&](std::size_t count, double inner) {
-      std::vector<SvgPoint> corners;
-      for (std::size_t i = 0; i < count; ++i) {
-        const double angle =
-            2.0 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(count);
-        const double radius = (i % 2 == 1) ? r * inner : r;
-        corners.push_back({at.x() + radius * std::sin(angle), at.y() - radius * std::cos(angle)});
-      }
-      return corners;
-    };
-    switch (kind) {
-      case Marker::dot:
-        to.circle(pt(at), r, paint, attributes);
-        break;
-      case Marker::cross: {
-        const auto corner = [&](double dx, double dy) {
-          return support::svg_number(at.x() + dx) + "," + support::svg_number(at.y() + dy);
-        };
-        to.path("M" + corner(-r, -r) + "L" + corner(r, r) + "M" + corner(-r, r) + "L" +
-                    corner(r, -r),
-                paint, attributes);
-        break;
-      }
-      case Marker::star:
-        to.polygon(vertices(10, 0.45), paint, attributes);
-        break;
-      case Marker::diamond:
-        to.polygon(vertices(4, 1.0), paint, attributes);
-        break;
-    }
   }
 
   void draw_grid() {
@@ -410,8 +445,7 @@ class SvgMap {
     to.end_group();
   }
 
-  /// The north arrow, the legend and the notes, from `at` down; returns the
-  /// bottom.
+  /// The north arrow, then the legend and the notes; returns the bottom.
   [[nodiscard]] double draw_panel(SvgCanvas& to, const Eigen::Vector2d& at) const {
     const Eigen::Vector2d tip = at + Eigen::Vector2d(14.0, 0.0);
     to.begin_group(attr("class", "north-arrow"));
@@ -424,34 +458,7 @@ class SvgMap {
             {.size = 13.0, .anchor = "middle", .bold = true});
     to.end_group();
 
-    double y = at.y() + 72.0;
-    to.begin_group(attr("class", "legend"));
-    to.text({at.x(), y}, "Legend", {.size = 13.0, .bold = true});
-    y += 8.0;
-    for (const LegendEntry& entry : legend_) {
-      y += kLegendRow;
-      const Eigen::Vector2d centre(at.x() + 14.0, y - 4.0);
-      switch (entry.symbol) {
-        case LegendEntry::Symbol::swatch:
-          to.rect(pt(centre - Eigen::Vector2d(12.0, 7.0)), {24.0, 14.0}, entry.paint);
-          break;
-        case LegendEntry::Symbol::line:
-          to.line(pt(centre - Eigen::Vector2d(13.0, 0.0)), pt(centre + Eigen::Vector2d(13.0, 0.0)),
-                  entry.paint);
-          break;
-        case LegendEntry::Symbol::marker:
-          marker_px(to, entry.marker, centre, entry.size, entry.paint, {});
-          break;
-      }
-      to.text({at.x() + 36.0, y}, entry.label, {});
-    }
-    to.end_group();
-    y += notes_.empty() ? 0.0 : 12.0;
-    for (const std::string& note : notes_) {
-      y += kNoteRow;
-      to.text({at.x(), y}, note, {.fill = "#333333"});
-    }
-    return y;
+    return draw_legend(to, at + Eigen::Vector2d(0.0, 72.0), legend_, notes_);
   }
 
   std::string title_;
