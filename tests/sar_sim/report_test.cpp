@@ -995,6 +995,238 @@ TEST(ReportSvg, HeatmapRefusesABadCell) {
   }
 }
 
+/// A cell of the summary as the evaluation fills it: `located` runs with a
+/// time of mean `mean` and standard error `se`.
+EvaluationCell timed(FlightMode mode, std::string site, std::size_t runs, double tp, double fp,
+                     std::size_t located, double mean, double se) {
+  EvaluationCell c = cell(mode, std::move(site), runs, tp, fp, 1.0 - tp);
+  c.located = located;
+  c.mean_time = mean;
+  c.se_time = se;
+  return c;
+}
+
+/// The summary's element of class `name` for one mode at one site, or null.
+const Element* summary_element(const std::vector<Element>& doc, std::string_view name,
+                               FlightMode mode, std::string_view site) {
+  const Element* found = nullptr;
+  for (const Element* e : with_class(doc, name)) {
+    if (e->attributes.at("data-mode") == to_string(mode) && e->attributes.at("data-site") == site) {
+      EXPECT_EQ(found, nullptr) << "two " << name << " for " << to_string(mode) << " " << site;
+      found = e;
+    }
+  }
+  return found;
+}
+
+/// An axis of the summary: the pixel row of each tick's value.
+std::map<double, double> axis_ticks(const std::vector<Element>& doc, std::string_view axis) {
+  std::map<double, double> ticks;
+  const auto groups = with_class(doc, axis);
+  EXPECT_EQ(groups.size(), 1u) << axis;
+  if (groups.empty()) return ticks;
+  for (const Element* line : descendants(doc, groups.front(), "line")) {
+    if (!has_class(*line, "tick")) continue;
+    EXPECT_EQ(number(*line, "y1"), number(*line, "y2"));  // across the chart
+    ticks[number(*line, "data-value")] = number(*line, "y1");
+  }
+  return ticks;
+}
+
+/// The pixels a unit of the axis spans, from its 0 tick to its last.
+double pixels_per_unit(const std::map<double, double>& ticks) {
+  EXPECT_TRUE(ticks.contains(0.0));
+  if (ticks.size() < 2 || !ticks.contains(0.0)) return kNan;
+  return (ticks.at(0.0) - ticks.rbegin()->second) / ticks.rbegin()->first;
+}
+
+TEST(ReportSvg, SummaryBarsAreToScaleOnTheirAxes) {
+  const SimScenario scenario = field_trial();
+  const std::vector<EvaluationCell> cells = {
+      timed(FlightMode::mission, "L1", 5, 1.0, 0.2, 5, 166.0, 0.45),
+      timed(FlightMode::mission, "L2", 5, 0.6, 0.0, 3, 170.0, 1.5),
+      timed(FlightMode::hybrid, "L1", 5, 0.8, 0.0, 4, 150.0, 20.0),
+      timed(FlightMode::hybrid, "L2", 5, 0.4, 0.6, 2, 310.0, 50.0),
+  };
+  const std::vector<Element> doc = parse_svg(
+      written([&](std::ostream& out) { abt::sar::write_summary_svg(out, scenario, cells); }));
+  ASSERT_FALSE(doc.empty());
+
+  // The percent axis: 0 to 100 % in steps of 20, labelled with the unit.
+  const std::map<double, double> percent = axis_ticks(doc, "percent-axis");
+  ASSERT_EQ(percent.size(), 6u);
+  EXPECT_EQ(percent.rbegin()->first, 100.0);
+  EXPECT_TRUE(has_text(doc, "100 %"));
+  const double per_percent = pixels_per_unit(percent);
+  EXPECT_GT(per_percent, 0.0);
+  // The time axis: from 0 s past the longest mean and its error bar, 310 + 2 x 50 s.
+  const std::map<double, double> time = axis_ticks(doc, "time-axis");
+  ASSERT_GE(time.size(), 3u);
+  EXPECT_GE(time.rbegin()->first, 410.0);
+  EXPECT_LT(time.rbegin()->first, 2.0 * 410.0);
+  EXPECT_TRUE(has_text(doc, "0 s"));
+  const double per_second = pixels_per_unit(time);
+  EXPECT_GT(per_second, 0.0);
+  for (const auto& [value, y] : time) EXPECT_NEAR(time.at(0.0) - y, value * per_second, 0.02);
+
+  std::map<FlightMode, std::string> colours;
+  for (const EvaluationCell& c : cells) {
+    const std::string what = std::string(to_string(c.mode)) + " " + c.site;
+    const Element* tp = summary_element(doc, "tp-bar", c.mode, c.site);
+    const Element* fp = summary_element(doc, "fp-bar", c.mode, c.site);
+    const Element* bar = summary_element(doc, "time-bar", c.mode, c.site);
+    const Element* error = summary_element(doc, "time-error", c.mode, c.site);
+    ASSERT_TRUE(tp && fp && bar && error) << what;
+    // From the axis' 0 up, as high as the share or the mean time.
+    EXPECT_NEAR(number(*tp, "height"), 100.0 * c.true_positive * per_percent, 0.02) << what;
+    EXPECT_NEAR(number(*fp, "height"), 100.0 * c.false_positive * per_percent, 0.02) << what;
+    EXPECT_NEAR(number(*tp, "y") + number(*tp, "height"), percent.at(0.0), 0.02) << what;
+    EXPECT_NEAR(number(*fp, "y") + number(*fp, "height"), percent.at(0.0), 0.02) << what;
+    EXPECT_NEAR(number(*bar, "height"), c.mean_time * per_second, 0.02) << what;
+    EXPECT_NEAR(number(*bar, "y") + number(*bar, "height"), time.at(0.0), 0.02) << what;
+    // The error bar spans the mean +-2 SE, within the axis.
+    double high = kInf;
+    double low = -kInf;
+    for (const Element* line : descendants(doc, error, "line")) {
+      high = std::min({high, number(*line, "y1"), number(*line, "y2")});
+      low = std::max({low, number(*line, "y1"), number(*line, "y2")});
+    }
+    EXPECT_NEAR(time.at(0.0) - high, (c.mean_time + 2.0 * c.se_time) * per_second, 0.02) << what;
+    EXPECT_NEAR(time.at(0.0) - low, (c.mean_time - 2.0 * c.se_time) * per_second, 0.02) << what;
+    EXPECT_GE(high, time.rbegin()->second);
+    // Each bar in its site's group, in its mode's colour.
+    const Element* site = nullptr;
+    for (const Element* g : with_class(doc, "site")) {
+      if (g->attributes.at("data-site") == c.site) site = g;
+    }
+    ASSERT_NE(site, nullptr) << c.site;
+    EXPECT_TRUE(inside(doc, static_cast<std::size_t>(tp - doc.data()), site)) << what;
+    EXPECT_TRUE(inside(doc, static_cast<std::size_t>(bar - doc.data()), site)) << what;
+    const auto [known, fresh] = colours.emplace(c.mode, tp->attributes.at("fill"));
+    EXPECT_EQ(known->second, tp->attributes.at("fill")) << what;
+    EXPECT_EQ(fp->attributes.at("fill"), tp->attributes.at("fill")) << what;
+    EXPECT_EQ(bar->attributes.at("fill"), tp->attributes.at("fill")) << what;
+    EXPECT_TRUE(has_text(doc, std::to_string(c.located) + "/5")) << what;
+  }
+  EXPECT_NE(colours.at(FlightMode::mission), colours.at(FlightMode::hybrid));
+  // The FP bar is the pale one of the pair.
+  EXPECT_LT(number(*summary_element(doc, "fp-bar", FlightMode::hybrid, "L2"), "fill-opacity"), 1.0);
+
+  // The sites in the cells' order, named; the legend names the modes drawn.
+  const auto sites = with_class(doc, "site");
+  ASSERT_EQ(sites.size(), 2u);
+  EXPECT_EQ(sites[0]->attributes.at("data-site"), "L1");
+  EXPECT_EQ(sites[1]->attributes.at("data-site"), "L2");
+  EXPECT_EQ(with_class(doc, "site-label").size(), 4u);  // under each chart
+  const auto legend = with_class(doc, "legend");
+  ASSERT_EQ(legend.size(), 1u);
+  std::vector<std::string> entries;
+  for (const Element* t : descendants(doc, legend.front(), "text")) entries.push_back(t->text);
+  for (const char* entry : {"mission mode", "hybrid mode", "true positive (TP)",
+                            "false positive (FP)", "mean time \u00b1 2 SE"}) {
+    EXPECT_NE(std::find(entries.begin(), entries.end(), entry), entries.end()) << entry;
+  }
+  EXPECT_FALSE(has_text(doc, "offboard mode"));
+  EXPECT_TRUE(has_text(doc, scenario.name));
+  EXPECT_TRUE(has_text(doc, "5 runs per mode and site, 20 in all"));
+  EXPECT_TRUE(with_class(doc, "no-time").empty());
+}
+
+TEST(ReportSvg, SummaryShowsNoTimeWhereNothingWasLocated) {
+  const std::vector<EvaluationCell> cells = {
+      timed(FlightMode::offboard, "random", 4, 0.5, 0.25, 2, 120.0, 10.0),
+      timed(FlightMode::hybrid, "random", 4, 0.0, 0.5, 0, kNan, kNan),
+      timed(FlightMode::mission, "random", 4, 0.25, 0.0, 1, 90.0, kNan),  // no SE
+  };
+  const std::vector<Element> doc = parse_svg(
+      written([&](std::ostream& out) { abt::sar::write_summary_svg(out, field_trial(), cells); }));
+  ASSERT_FALSE(doc.empty());
+  EXPECT_EQ(summary_element(doc, "time-bar", FlightMode::hybrid, "random"), nullptr);
+  EXPECT_EQ(summary_element(doc, "time-error", FlightMode::hybrid, "random"), nullptr);
+  const Element* none = summary_element(doc, "no-time", FlightMode::hybrid, "random");
+  ASSERT_NE(none, nullptr);
+  EXPECT_EQ(none->name, "text");
+  EXPECT_EQ(none->text, "none located");
+  EXPECT_TRUE(has_text(doc, "0/4"));
+  // Its shares still show: a TP bar of nothing, an FP bar of half the runs.
+  ASSERT_NE(summary_element(doc, "tp-bar", FlightMode::hybrid, "random"), nullptr);
+  EXPECT_EQ(number(*summary_element(doc, "tp-bar", FlightMode::hybrid, "random"), "height"), 0.0);
+  // One located run: a bar without an error bar.
+  EXPECT_NE(summary_element(doc, "time-bar", FlightMode::mission, "random"), nullptr);
+  EXPECT_EQ(summary_element(doc, "time-error", FlightMode::mission, "random"), nullptr);
+  EXPECT_GE(axis_ticks(doc, "time-axis").rbegin()->first, 140.0);
+
+  // Nothing located anywhere, and a cell without runs: the axes, no bars.
+  const std::vector<EvaluationCell> empty = {
+      timed(FlightMode::hybrid, "L1", 3, 0.0, 0.0, 0, kNan, kNan),
+      timed(FlightMode::mission, "L1", 0, kNan, kNan, 0, kNan, kNan)};
+  const std::vector<Element> blank = parse_svg(
+      written([&](std::ostream& out) { abt::sar::write_summary_svg(out, field_trial(), empty); }));
+  EXPECT_TRUE(with_class(blank, "time-bar").empty());
+  EXPECT_EQ(with_class(blank, "no-time").size(), 2u);
+  EXPECT_EQ(with_class(blank, "tp-bar").size(), 1u);  // none for the cell without runs
+  EXPECT_GT(axis_ticks(blank, "time-axis").size(), 1u);
+  EXPECT_TRUE(has_text(blank, "0 to 3 runs per mode and site, 3 in all"));
+  EXPECT_EQ(parse_svg(written([&](std::ostream& out) {
+              abt::sar::write_summary_svg(out, field_trial(), {});
+            })).front().name,
+            "svg");
+}
+
+TEST(ReportSvg, SummaryKeepsSixSitesOfThreeModesApart) {
+  const std::vector<std::string> sites = {"L1", "L2", "random", "open", "tree", "beside the car"};
+  std::vector<EvaluationCell> cells;
+  for (const FlightMode mode : {FlightMode::mission, FlightMode::offboard, FlightMode::hybrid}) {
+    for (std::size_t s = 0; s < sites.size(); ++s) {
+      cells.push_back(timed(mode, sites[s], 100, 0.1 * static_cast<double>(s), 0.05, 60,
+                            100.0 + 20.0 * static_cast<double>(s), 5.0));
+    }
+  }
+  const std::vector<Element> doc = parse_svg(
+      written([&](std::ostream& out) { abt::sar::write_summary_svg(out, field_trial(), cells); }));
+  ASSERT_FALSE(doc.empty());
+  const double width = number(doc.front(), "width");
+  ASSERT_EQ(with_class(doc, "site").size(), sites.size());
+  // Every bar inside the picture, and each site's bars right of the last site's.
+  double last_right = 0.0;
+  for (const std::string& site : sites) {
+    double left = kInf;
+    double right = -kInf;
+    for (const FlightMode mode : {FlightMode::mission, FlightMode::offboard, FlightMode::hybrid}) {
+      for (const char* name : {"tp-bar", "fp-bar", "time-bar"}) {
+        const Element* bar = summary_element(doc, name, mode, site);
+        ASSERT_NE(bar, nullptr) << name << " " << site;
+        left = std::min(left, number(*bar, "x"));
+        right = std::max(right, number(*bar, "x") + number(*bar, "width"));
+      }
+    }
+    EXPECT_GT(left, last_right) << site;
+    EXPECT_LE(right, width) << site;
+    last_right = right;
+  }
+  // The legend right of the charts.
+  const auto legend = with_class(doc, "legend");
+  ASSERT_EQ(legend.size(), 1u);
+  for (const Element* t : descendants(doc, legend.front(), "text")) {
+    EXPECT_GT(number(*t, "x"), last_right) << t->text;
+  }
+}
+
+TEST(ReportSvg, SummaryRefusesAShareOutsideZeroToOne) {
+  std::ostringstream out;
+  const std::vector<EvaluationCell> cells = {
+      timed(FlightMode::hybrid, "L2", 5, 1.2, 0.0, 0, kNan, kNan)};
+  const std::string message =
+      error_of([&] { abt::sar::write_summary_svg(out, field_trial(), cells); });
+  EXPECT_NE(message.find("hybrid (L2)"), std::string::npos) << message;
+  EXPECT_NE(message.find("not in [0, 1]"), std::string::npos) << message;
+  const std::vector<EvaluationCell> negative = {
+      timed(FlightMode::mission, "L1", 5, 1.0, 0.0, 5, -3.0, 1.0)};
+  EXPECT_NE(error_of([&] { abt::sar::write_summary_svg(out, field_trial(), negative); })
+                .find("mean time of -3 s"),
+            std::string::npos);
+}
+
 TEST(ReportSvg, NamesAreEscaped) {
   SimScenario scenario = field_trial();
   scenario.name = "Paddock <north> & \"south\"";
@@ -1004,12 +1236,15 @@ TEST(ReportSvg, NamesAreEscaped) {
   const std::vector<RunRecord> runs = {r};
   ParticleSnapshot snapshot;
   snapshot.uav = {5.0, 5.0, 12.0};
+  const std::vector<EvaluationCell> cells = {
+      abt::sar::summarise(FlightMode::hybrid, "<L&3>", runs)};
   const std::vector<std::string> pictures = {
       written([&](std::ostream& out) { abt::sar::write_map_svg(out, scenario); }),
       written([&](std::ostream& out) { abt::sar::write_paths_svg(out, scenario, runs); }),
       written(
           [&](std::ostream& out) { abt::sar::write_particles_svg(out, scenario, r, snapshot); }),
-      written([&](std::ostream& out) { abt::sar::write_heatmap_svg(out, scenario, runs); })};
+      written([&](std::ostream& out) { abt::sar::write_heatmap_svg(out, scenario, runs); }),
+      written([&](std::ostream& out) { abt::sar::write_summary_svg(out, scenario, cells); })};
   for (const std::string& svg : pictures) {
     const std::vector<Element> doc = parse_svg(svg);
     EXPECT_TRUE(has_text(doc, "<L&3>"));

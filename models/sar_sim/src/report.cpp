@@ -1045,4 +1045,330 @@ void write_heatmap_svg(std::ostream& out, const SimScenario& scenario, std::span
   map.write(out);
 }
 
+
+namespace {
+
+// ---- the evaluation's summary ----
+
+/// A guess at a text's width (px) on the wide side (DejaVu Sans, the first
+/// font the pictures name, is wider than Helvetica): enough to keep labels
+/// apart and inside the picture.
+double text_width(std::string_view text, double size, bool bold = false) {
+  return static_cast<double>(text.size()) * size * (bold ? 0.68 : 0.62);
+}
+
+/// A value axis from 0 at the pixel row `bottom` up to `top_value` at `top`,
+/// with a tick every `step`.
+struct ValueAxis {
+  double top = 0.0;
+  double bottom = 0.0;
+  double top_value = 1.0;
+  double step = 1.0;
+
+  [[nodiscard]] double y(double value) const {
+    return bottom - (bottom - top) * value / top_value;
+  }
+};
+
+/// The modes and sites in the order the cells first name them, and the cell
+/// of each pair: null where there is none, the first where there are more.
+struct CellTable {
+  std::vector<FlightMode> modes;
+  std::vector<std::string> sites;
+  std::vector<std::vector<const EvaluationCell*>> at;  ///< [site][mode]
+
+  explicit CellTable(std::span<const EvaluationCell> cells) {
+    for (const EvaluationCell& c : cells) {
+      if (std::find(modes.begin(), modes.end(), c.mode) == modes.end()) modes.push_back(c.mode);
+      if (std::find(sites.begin(), sites.end(), c.site) == sites.end()) sites.push_back(c.site);
+    }
+    at.assign(sites.size(), std::vector<const EvaluationCell*>(modes.size(), nullptr));
+    for (const EvaluationCell& c : cells) {
+      const auto site = std::find(sites.begin(), sites.end(), c.site) - sites.begin();
+      const auto mode = std::find(modes.begin(), modes.end(), c.mode) - modes.begin();
+      const EvaluationCell*& slot =
+          at[static_cast<std::size_t>(site)][static_cast<std::size_t>(mode)];
+      if (slot == nullptr) slot = &c;
+    }
+  }
+};
+
+/// Whether the cell has a time to draw: a run that located the victim.
+bool has_time(const EvaluationCell& c) { return c.located > 0 && std::isfinite(c.mean_time); }
+
+/// The half-length of the time's error bar, 2 SE; 0 without an SE (one run).
+double time_error(const EvaluationCell& c) {
+  return std::isfinite(c.se_time) ? 2.0 * c.se_time : 0.0;
+}
+
+void check_summary_cell(const EvaluationCell& c) {
+  const std::string where = "abt::sar::write_summary_svg: " + mode_site(c.mode, c.site);
+  const std::array<std::pair<std::string_view, double>, 2> shares = {
+      {{"true positive", c.true_positive}, {"false positive", c.false_positive}}};
+  for (const auto& [name, share] : shares) {
+    if (!std::isnan(share) && !(share >= 0.0 && share <= 1.0)) {
+      detail::raise<InvalidArgument>(where + ": a " + std::string(name) + " share of " +
+                                     detail::format_number(share) + ", not in [0, 1]");
+    }
+  }
+  const std::array<std::pair<std::string_view, double>, 2> times = {
+      {{"mean time", c.mean_time}, {"time SE", c.se_time}}};
+  for (const auto& [name, time] : times) {
+    if (!std::isnan(time) && !(time >= 0.0 && std::isfinite(time))) {
+      detail::raise<InvalidArgument>(where + ": a " + std::string(name) + " of " +
+                                     detail::format_number(time) + " s");
+    }
+  }
+}
+
+/// "10 runs per mode and site, 60 in all".
+std::string runs_text(std::span<const EvaluationCell> cells) {
+  if (cells.empty()) return "no runs";
+  std::size_t least = std::numeric_limits<std::size_t>::max();
+  std::size_t most = 0;
+  std::size_t total = 0;
+  for (const EvaluationCell& c : cells) {
+    least = std::min(least, c.runs);
+    most = std::max(most, c.runs);
+    total += c.runs;
+  }
+  const std::string per =
+      least == most ? counted(most, "run") : std::to_string(least) + " to " + counted(most, "run");
+  return per + " per mode and site, " + std::to_string(total) + " in all";
+}
+
+/// The summary chart: a column a site and in it a group of bars a mode, on
+/// two value axes shared by all columns (percent of runs above, seconds
+/// below), a legend on the right.
+class SummaryChart {
+ public:
+  SummaryChart(const SimScenario& scenario, std::span<const EvaluationCell> cells)
+      : table_(cells),
+        title_("Evaluation: " + scenario.name),
+        subtitle_(runs_text(cells)) {
+    const auto modes = static_cast<double>(table_.modes.size());
+    content_ = modes == 0.0 ? 0.0 : modes * kModeWidth + (modes - 1.0) * kModeGap;
+    double x = kLeft;
+    for (const std::string& site : table_.sites) {
+      const double width =
+          std::max({content_ + kSitePad, kMinPlot / static_cast<double>(table_.sites.size()),
+                    text_width(site, kSiteLabel.size, true) + 16.0});
+      columns_.push_back({x, width});
+      x += width;
+    }
+    right_ = std::max(x, kLeft + kMinPlot);
+    double reach = 0.0;
+    for (const EvaluationCell& c : cells) {
+      if (has_time(c)) reach = std::max(reach, c.mean_time + time_error(c));
+    }
+    if (!(reach > 0.0)) reach = 10.0;  // nothing located: an axis all the same
+    const double step = nice_length(reach / 3.0);
+    time_ = {kTimeTop, kTimeTop + kTimeHeight, std::ceil(reach / step) * step, step};
+  }
+
+  void write(std::ostream& out) const {
+    SvgCanvas chart;
+    draw_axis(chart, percent_, "%", "percent-axis", "Detection outcomes (% of runs)");
+    draw_axis(chart, time_, "s", "time-axis", "Time to locate the victim (s)");
+    for (std::size_t s = 0; s < table_.sites.size(); ++s) draw_site(chart, s);
+    if (table_.sites.empty()) {
+      chart.text({(kLeft + right_) / 2.0, percent_.y(50.0)}, "no evaluation cells",
+                 {.size = 13.0, .anchor = "middle", .fill = "#555555"});
+    }
+    for (const ValueAxis* axis : {&percent_, &time_}) {
+      chart.line({kLeft, axis->bottom}, {right_, axis->bottom}, {.stroke = "#555555"});
+    }
+
+    SvgCanvas legend;
+    const double legend_x = right_ + kLegendGap;
+    const std::vector<LegendEntry> entries = legend_entries();
+    const std::vector<std::string> notes = {"TP, FP: % of the runs, a pair of",
+                                            "bars a mode (TP left, FP right)",
+                                            "time: mean over the runs that",
+                                            "located the victim (n/N below)"};
+    const double legend_end =
+        draw_legend(legend, {legend_x, percent_.top - kHeadingRise}, entries, notes);
+    double legend_width = text_width("Legend", 13.0, true);
+    for (const LegendEntry& e : entries) {
+      legend_width = std::max(legend_width, 36.0 + text_width(e.label, 12.0));
+    }
+    for (const std::string& note : notes) {
+      legend_width = std::max(legend_width, text_width(note, 12.0));
+    }
+
+    const double width = std::max({legend_x + legend_width + kMargin,
+                                   kMargin + text_width(title_, kTitle.size, true) + kMargin,
+                                   kMargin + text_width(subtitle_, kSubtitle.size) + kMargin});
+    const double height = std::max(kSiteLabelBelowTime + time_.bottom, legend_end) + kMargin;
+    SvgCanvas svg;
+    svg.rect({0.0, 0.0}, {width, height}, {.fill = "#ffffff"});
+    svg.text({kMargin, 28.0}, title_, kTitle);
+    svg.text({kMargin, 48.0}, subtitle_, kSubtitle);
+    svg.append(chart);
+    svg.append(legend);
+    support::write_svg(out,
+                       {.width = width,
+                        .height = height,
+                        .title = title_ + "; " + subtitle_,
+                        .font_family = "DejaVu Sans, Helvetica, Arial, sans-serif"},
+                       svg);
+  }
+
+ private:
+  struct Column {
+    double x = 0.0;  ///< left edge (px)
+    double width = 0.0;
+  };
+
+  static constexpr double kMargin = 16.0;
+  static constexpr double kLeft = 64.0;  ///< the charts' left edge: the tick labels before it
+  static constexpr double kBar = 18.0;   ///< the width of a TP or FP bar
+  static constexpr double kPairGap = 2.0;
+  static constexpr double kModeWidth = 2.0 * kBar + kPairGap;  ///< a mode's TP and FP bars
+  static constexpr double kModeGap = 12.0;
+  static constexpr double kTimeBar = 22.0;
+  static constexpr double kSitePad = 40.0;  ///< about a site's bars, within its column
+  static constexpr double kMinPlot = 300.0;
+  static constexpr double kLegendGap = 36.0;
+  static constexpr double kHeadingRise = 24.0;  ///< a chart's heading above its top
+  static constexpr double kPercentTop = 104.0;
+  static constexpr double kPercentHeight = 200.0;
+  static constexpr double kTimeTop = kPercentTop + kPercentHeight + 84.0;
+  static constexpr double kTimeHeight = 180.0;
+  static constexpr double kSiteLabelBelowPercent = 20.0;
+  static constexpr double kCountBelowTime = 14.0;  ///< the n/N labels
+  static constexpr double kSiteLabelBelowTime = 32.0;
+  static inline const TextStyle kTitle{.size = 17.0, .bold = true};
+  static inline const TextStyle kSubtitle{.size = 12.0, .fill = "#555555"};
+  static inline const TextStyle kSiteLabel{.size = 12.0, .anchor = "middle", .bold = true};
+  static inline const TextStyle kValue{.size = 9.0, .anchor = "middle", .fill = "#333333"};
+
+  /// The grid lines with their values, the axis line and the chart's heading.
+  void draw_axis(SvgCanvas& to, const ValueAxis& axis, std::string_view unit,
+                 std::string_view name, std::string_view heading) const {
+    to.text({kLeft, axis.top - kHeadingRise}, heading, {.size = 13.0, .bold = true});
+    to.begin_group(attr("class", name));
+    const TextStyle tick{.size = 10.0, .anchor = "end", .fill = "#666666"};
+    // A multiple of the step, not a running sum: "0.6", not "0.6000000000000001".
+    for (double k = 0.0; k * axis.step <= axis.top_value * (1.0 + 1e-9); ++k) {
+      const double value = k * axis.step;
+      const double y = axis.y(value);
+      to.line({kLeft, y}, {right_, y}, {.stroke = "#e4e4e0"},
+              attr("class", "tick") + attr("data-value", detail::format_number(value)));
+      to.line({kLeft - 4.0, y}, {kLeft, y}, {.stroke = "#8a8a8a"});
+      to.text({kLeft - 7.0, y + 3.5}, detail::format_number(value) + " " + std::string(unit),
+              tick);
+    }
+    to.line({kLeft, axis.top}, {kLeft, axis.bottom}, {.stroke = "#8a8a8a"});
+    to.end_group();
+  }
+
+  void draw_site(SvgCanvas& to, std::size_t s) const {
+    const Column& column = columns_[s];
+    const std::string& site = table_.sites[s];
+    to.begin_group(attr("class", "site") + attr("data-site", site));
+    if (s > 0) {
+      for (const ValueAxis* axis : {&percent_, &time_}) {
+        to.line({column.x, axis->top}, {column.x, axis->bottom},
+                {.stroke = "#c8c8c8", .dash = "4 4"});
+      }
+    }
+    const double first = column.x + (column.width - content_) / 2.0;
+    for (std::size_t m = 0; m < table_.modes.size(); ++m) {
+      if (const EvaluationCell* cell = table_.at[s][m]) {
+        draw_cell(to, *cell, first + static_cast<double>(m) * (kModeWidth + kModeGap));
+      }
+    }
+    const double centre = column.x + column.width / 2.0;
+    to.text({centre, percent_.bottom + kSiteLabelBelowPercent}, site, kSiteLabel,
+            attr("class", "site-label"));
+    to.text({centre, time_.bottom + kSiteLabelBelowTime}, site, kSiteLabel,
+            attr("class", "site-label"));
+    to.end_group();
+  }
+
+  /// One mode at one site, its bars from `x` (px) on.
+  void draw_cell(SvgCanvas& to, const EvaluationCell& c, double x) const {
+    const std::string colour = mode_colour(c.mode);
+    const std::string data = attr("data-mode", to_string(c.mode)) + attr("data-site", c.site);
+    const auto share_bar = [&](double share, double left, const Paint& paint,
+                               std::string_view name) {
+      const double centre = left + kBar / 2.0;
+      if (std::isnan(share)) {  // no runs
+        to.text({centre, percent_.bottom - 4.0}, "-", kValue);
+        return;
+      }
+      const double top = percent_.y(100.0 * share);
+      to.rect({left, top}, {kBar, percent_.bottom - top}, paint,
+              attr("class", name) + data + attr("data-value", percent(share)));
+      to.text({centre, top - 3.0}, format_finite(100.0 * share, 0), kValue);
+    };
+    share_bar(c.true_positive, x, {.fill = colour}, "tp-bar");
+    share_bar(c.false_positive, x + kBar + kPairGap,
+              {.fill = colour, .stroke = colour, .width = 1.0, .fill_opacity = 0.3}, "fp-bar");
+
+    const double centre = x + kModeWidth / 2.0;
+    if (has_time(c)) {
+      const double top = time_.y(c.mean_time);
+      to.rect({centre - kTimeBar / 2.0, top}, {kTimeBar, time_.bottom - top}, {.fill = colour},
+              attr("class", "time-bar") + data + attr("data-value", format_finite(c.mean_time, 2)));
+      double label = top;
+      if (const double error = time_error(c); error > 0.0) {
+        const double high = time_.y(c.mean_time + error);
+        const double low = time_.y(std::max(0.0, c.mean_time - error));
+        const Paint ink{.stroke = "#222222", .width = 1.2};
+        to.begin_group(attr("class", "time-error") + data);
+        to.line({centre, high}, {centre, low}, ink);
+        to.line({centre - 5.0, high}, {centre + 5.0, high}, ink);
+        to.line({centre - 5.0, low}, {centre + 5.0, low}, ink);
+        to.end_group();
+        label = high;
+      }
+      to.text({centre, label - 4.0}, format_finite(c.mean_time, 0) + " s", kValue);
+    } else {
+      // Upwards where the bar would stand.
+      const SvgPoint at{centre + 3.5, time_.bottom - 6.0};
+      to.text(at, "none located", {.size = 10.0, .fill = "#555555"},
+              attr("class", "no-time") + data +
+                  attr("transform", "rotate(-90 " + support::svg_number(at.x) + " " +
+                                        support::svg_number(at.y) + ")"));
+    }
+    to.text({centre, time_.bottom + kCountBelowTime},
+            std::to_string(c.located) + "/" + std::to_string(c.runs), kValue);
+  }
+
+  [[nodiscard]] std::vector<LegendEntry> legend_entries() const {
+    std::vector<LegendEntry> entries;
+    for (const FlightMode mode : table_.modes) {
+      entries.push_back(
+          {.paint = {.fill = mode_colour(mode)}, .label = std::string(to_string(mode)) + " mode"});
+    }
+    const std::string grey = "#777777";
+    entries.push_back({.paint = {.fill = grey}, .label = "true positive (TP)"});
+    entries.push_back({.paint = {.fill = grey, .stroke = grey, .width = 1.0, .fill_opacity = 0.3},
+                       .label = "false positive (FP)"});
+    entries.push_back({.symbol = LegendEntry::Symbol::line,
+                       .paint = {.stroke = "#222222", .width = 1.2},
+                       .label = "mean time \u00b1 2 SE"});
+    return entries;
+  }
+
+  CellTable table_;
+  std::string title_;
+  std::string subtitle_;
+  std::vector<Column> columns_;
+  double content_ = 0.0;  ///< the width of a site's bars
+  double right_ = 0.0;    ///< the charts' right edge
+  ValueAxis percent_{kPercentTop, kPercentTop + kPercentHeight, 100.0, 20.0};
+  ValueAxis time_;
+};
+
+}  // namespace
+
+void write_summary_svg(std::ostream& out, const SimScenario& scenario,
+                       std::span<const EvaluationCell> cells) {
+  for (const EvaluationCell& c : cells) check_summary_cell(c);
+  SummaryChart(scenario, cells).write(out);
+}
+
 }  // namespace abt::sar

@@ -4,7 +4,7 @@
 /// CSV in WGS84 for a rescue team, a JSON log per run (alone, or one a line
 /// over many runs), and SVG pictures of the survey area, the flown paths, the
 /// belief particles and a heatmap of reported locations (the paper's heatmap
-/// figures).
+/// figures), and a chart that sums up an evaluation.
 
 #include <iosfwd>
 #include <span>
@@ -68,5 +68,21 @@ void write_particles_svg(std::ostream& out, const SimScenario& scenario, const R
 /// over the runs, and the true victim sites.
 void write_heatmap_svg(std::ostream& out, const SimScenario& scenario,
                        std::span<const RunRecord> runs, double cell = 1.0);
+
+/// The evaluation at a glance, a chart rather than a map: per site (a group
+/// labelled with its name, in the order the cells first name them) and per
+/// mode (in its colour, named in the legend), the share of runs with a true
+/// and with a false positive as bars on a 0-100 % axis, and the mean time to
+/// locate the victim as a bar on a seconds axis from 0, with an error bar of
+/// +-2 SE; a cell that located nothing has no time bar but the note "none
+/// located". The title names the scenario and the runs. Elements carry
+/// classes (site with data-site, site-label; tp-bar, fp-bar, time-bar,
+/// time-error, no-time with data-mode and data-site; percent-axis and
+/// time-axis with their tick lines, class tick and data-value; legend) for
+/// tools and tests. A share
+/// that is NaN (a cell without runs) draws no bar; one outside [0, 1], or a
+/// negative or infinite time, throws abt::InvalidArgument naming the cell.
+void write_summary_svg(std::ostream& out, const SimScenario& scenario,
+                       std::span<const EvaluationCell> cells);
 
 }  // namespace abt::sar
