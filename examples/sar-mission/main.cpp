@@ -4,6 +4,7 @@
 //
 //   sar-mission run       one mission in one flight mode, with pictures
 //   sar-mission evaluate  Monte Carlo runs per mode and victim site: the tables
+//                         and a summary picture
 //   sar-mission plan      the mission mode's lawnmower as a QGroundControl .plan
 //   sar-mission onboard   the onboard loop (as the ROS node runs it) against the
 //                         simulated UAV, in simulated time: a dry run of a
@@ -241,6 +242,8 @@ int evaluate_command(const Options& o) {
   const std::string tables = format_tables(result.cells);
   std::vector<fs::path> written;
   written.push_back(write_file(dir, "tables.md", [&](std::ostream& s) { s << tables; }));
+  written.push_back(write_file(
+      dir, "summary.svg", [&](std::ostream& s) { write_summary_svg(s, scenario, result.cells); }));
   written.push_back(write_file(dir, "reports.geojson", [&](std::ostream& s) {
     write_reports_geojson(s, scenario, result.runs);
   }));

@@ -18,7 +18,7 @@ if(TARGET sar-mission)
     COMMAND sar-mission evaluate --runs 2 --mode mission,hybrid --site L1,L2 --episodes 200
             --boot-episodes 1000 --out "${_sar_out}/evaluate")
   set_tests_properties(examples.sar_mission.evaluate PROPERTIES
-    PASS_REGULAR_EXPRESSION "\\| mission \\(L1\\) \\| 2 \\|.*\\| hybrid \\(L2\\) \\| 2 \\|.*8 runs in.*heatmap-hybrid-L2\\.svg")
+    PASS_REGULAR_EXPRESSION "\\| mission \\(L1\\) \\| 2 \\|.*\\| hybrid \\(L2\\) \\| 2 \\|.*8 runs in.*tables\\.md.*summary\\.svg.*heatmap-hybrid-L2\\.svg")
   add_test(NAME examples.sar_mission.plan
     COMMAND sar-mission plan --out "${_sar_out}/survey.plan")
   set_tests_properties(examples.sar_mission.plan PROPERTIES
