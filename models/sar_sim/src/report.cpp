@@ -620,14 +620,14 @@ std::string ramp(double t) {
 std::string format_tables(std::span<const EvaluationCell> cells) {
   const std::vector<TableRow> rows = table_rows(cells);
   support::Table outcomes =
-      figures_table({"mode (site)", "runs", "TP %", "FP %", "FN %", "paper runs", "paper TP %",
-                     "paper FP %", "paper FN %", "inspections / run"});
+      figures_table({"mode (site)", "runs", "TP %", "FP %", "FN %", "crashes", "paper runs",
+                     "paper TP %", "paper FP %", "paper FN %", "inspections / run"});
   for (const TableRow& row : rows) {
     const EvaluationCell& c = *row.cell;
     const std::optional<PaperRow>& p = row.paper;
     outcomes.add_row({mode_site(c.mode, c.site), std::to_string(c.runs), percent(c.true_positive),
                       percent(c.false_positive), percent(c.false_negative),
-                      p ? std::to_string(p->runs) : "-", p ? percent(p->true_positive) : "-",
+                      std::to_string(c.crashes), p ? std::to_string(p->runs) : "-", p ? percent(p->true_positive) : "-",
                       p ? percent(p->false_positive) : "-", p ? percent(p->false_negative) : "-",
                       format_finite(c.mean_inspections, 2)});
   }
