@@ -13,6 +13,7 @@ add_library(abt_sar STATIC
   src/geodesy.cpp
   src/image.cpp
   src/occupancy.cpp
+  src/polygon.cpp
   src/victim_search.cpp)
 add_library(abt::sar ALIAS abt_sar)
 set_target_properties(abt_sar PROPERTIES

@@ -13,6 +13,7 @@ abt_add_gtest(NAME abt_sar_tests
     reward_test.cpp
     confidence_test.cpp
     geodesy_test.cpp
+    polygon_test.cpp
     victim_search_test.cpp
     conformance_test.cpp
     changes_test.cpp

@@ -12,6 +12,7 @@
 
 #include "abt/errors.hpp"
 #include "abt/sar/detail/format.hpp"
+#include "abt/sar/polygon.hpp"
 
 namespace abt::sar {
 namespace {
@@ -111,6 +112,7 @@ VictimSearchModel::VictimSearchModel(SearchProblem problem) : problem_(std::move
     area_min_ = area_min_.cwiseMin(c);
     area_max_ = area_max_.cwiseMax(c);
   }
+  require_simple_polygon(problem_.area, "area");
   survey_span_ = (area_max_ - area_min_).sum();
 
   const VictimPrior& prior = problem_.prior;
