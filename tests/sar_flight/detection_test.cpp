@@ -130,6 +130,8 @@ TEST(DetectorProfile, ParsesAndKeepsDefaults) {
 }
 
 TEST(DetectorProfile, YamlErrorsNameLineColumnAndKey) {
+  EXPECT_EQ(parse_error(minimal_profile() + "frame_rate: 12\n"),
+            "test.yaml:9:1: frame_rate: the key is given twice in one mapping (first on line 3)");
   EXPECT_EQ(parse_error(minimal_profile() + "spurious_rate: 2\n"),
             "test.yaml:9:16: spurious_rate: must be in [0, 1], got 2");
   EXPECT_EQ(parse_error(replaced(minimal_profile(), "[16, 0.4]", "[4, 0.4]")),

@@ -84,6 +84,11 @@ TEST(OnboardConfig, ErrorsNameTheFileLineAndKey) {
   EXPECT_NE(error("scenario: missing.yaml\n").find("missing.yaml: cannot open the scenario file"),
             std::string::npos);
   EXPECT_EQ(error("seed: -1\n"), "node.yaml:1:7: seed: must be a whole number >= 0, got -1");
+  EXPECT_EQ(error("seed: 1\nonboard:\n  tick: 0.1\nseed: 2\n"),
+            "node.yaml:4:1: seed: the key is given twice in one mapping (first on line 1)");
+  EXPECT_EQ(
+      error("onboard: {tick: 0.1, tick: 0.2}\n"),
+      "node.yaml:1:22: onboard.tick: the key is given twice in one mapping (first on line 1)");
 }
 
 TEST(OnboardConfig, TheShippedConfigurationsRead) {

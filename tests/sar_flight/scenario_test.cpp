@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -173,6 +174,47 @@ TEST(Scenario, RejectsBadValuesByKey) {
     EXPECT_NE(what.find(c.expect), std::string::npos) << c.new_line << " -> " << what;
     EXPECT_EQ(what.rfind("trial.yaml", 0), 0U) << what;
   }
+}
+
+/// The line (from 1) of the first line of `text` that holds `needle`.
+std::size_t line_of(const std::string& text, const std::string& needle) {
+  const std::size_t at = text.find(needle);
+  EXPECT_NE(at, std::string::npos) << needle;
+  return 1 + static_cast<std::size_t>(std::count(text.begin(), text.begin() + at, '\n'));
+}
+
+/// "trial.yaml:<line of needle in the shipped file>:<column>: "
+std::string at_shipped(const std::string& needle, int column) {
+  return "trial.yaml:" + std::to_string(line_of(shipped_yaml(), needle)) + ":" +
+         std::to_string(column) + ": ";
+}
+
+TEST(Scenario, RefusesAKeyGivenTwiceAtTheSecond) {
+  const std::string twice =
+      with_line("  z_max: 16              # maximum altitude",
+                "  z_max: 16              # maximum altitude\n  z_min: 6");
+  EXPECT_EQ(error_of(twice),
+            "trial.yaml:" + std::to_string(line_of(shipped_yaml(), "  z_max: 16") + 1) +
+                ":3: planner.z_min: the key is given twice in one mapping (first on line " +
+                std::to_string(line_of(shipped_yaml(), "  z_min: 5.25")) + ")");
+  // At the top level, in a flow mapping, and in the world section (which this
+  // reader otherwise leaves to the simulator's).
+  const std::size_t last = line_of(shipped_yaml() + "\nEND", "END");
+  EXPECT_EQ(error_of(shipped_yaml() + "\nname: again\n"),
+            "trial.yaml:" + std::to_string(last) +
+                ":1: name: the key is given twice in one mapping (first on line " +
+                std::to_string(line_of(shipped_yaml(), "name: SERF")) + ")");
+  EXPECT_EQ(error_of(with_line("start: {x: 0, y: 0, z: 16}", "start: {x: 0, y: 0, x: 3, z: 16}")),
+            at_shipped("start: {x: 0", 21) +
+                "start.x: the key is given twice in one mapping (first on line " +
+                std::to_string(line_of(shipped_yaml(), "start: {x: 0")) + ")");
+  EXPECT_EQ(error_of(with_line("{name: L1, position: [20.0, 8.0]}",
+                               "{name: L1, position: [20.0, 8.0], name: L3}")),
+            at_shipped("{name: L1, position", 41) +
+                "world.sites[0].name: the key is given twice in one mapping (first on line " +
+                std::to_string(line_of(shipped_yaml(), "{name: L1, position")) + ")");
+  // The same key in two mappings is no repeat.
+  EXPECT_NO_THROW((void)parse_scenario(shipped_yaml(), "trial.yaml"));
 }
 
 TEST(Scenario, MissingFilesAreNamed) {

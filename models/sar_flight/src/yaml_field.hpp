@@ -147,8 +147,11 @@ class Field {
   std::string path_;
 };
 
-/// Parses `yaml`; a syntax error is reported as "source:line:column: not
-/// valid YAML: ..." (abt::InvalidArgument).
+/// Parses `yaml` (its first document); a syntax error is reported as
+/// "source:line:column: not valid YAML: ...", and a mapping with the same key
+/// twice, which yaml-cpp would accept and then read only the first of, as
+/// "source:line:column: key.path: the key is given twice in one mapping
+/// (first on line N)" at the second (abt::InvalidArgument).
 [[nodiscard]] YAML::Node load_yaml(std::string_view yaml, const std::string& source);
 
 /// The whole of a file; `what` names it in the error when it cannot be read
