@@ -189,6 +189,66 @@ std::string at_shipped(const std::string& needle, int column) {
          std::to_string(column) + ": ";
 }
 
+// The shipped survey's four corners, as the lines of the file hold them.
+constexpr const char* kTopRight = "{lat: -27.3887138, lon: 152.8730164}  # top right";
+constexpr const char* kTopLeft = "{lat: -27.3887138, lon: 152.8727722}  # top left";
+
+TEST(Scenario, RefusesCrossingSurveyEdgesAtTheCorner) {
+  // The two top corners swapped: a bow-tie.
+  const std::string bowtie = abt::sar::test::with_line(
+      with_line(kTopRight, "{lat: -27.3887138, lon: 152.8727722}  # top right"), kTopLeft,
+      "{lat: -27.3887138, lon: 152.8730164}  # top left");
+  const std::string what = error_of(bowtie);
+  EXPECT_EQ(what.rfind(at_shipped(kTopLeft, 7) + "survey.corners[3]: edges 1-2 and 3-0 cross at (",
+                       0),
+            0U)
+      << what;
+  // Half way up the 62.35 m side, a little off the middle (the bottom edge
+  // is not quite parallel to the top).
+  EXPECT_NE(what.find("cross at (12.097, 31.229); points are metres east and north of corner 0"),
+            std::string::npos)
+      << what;
+}
+
+TEST(Scenario, RefusesARepeatedSurveyCornerAtTheSecond) {
+  const std::string what =
+      error_of(with_line(kTopRight, "{lat: -27.3892765, lon: 152.8727722}  # top right"));
+  EXPECT_EQ(what, at_shipped(kTopRight, 7) +
+                      "survey.corners[2]: corners 0 and 2 are the same point (0, 0); points are "
+                      "metres east and north of corner 0");
+  // The first corner again at the end: the polygon closes by itself.
+  const std::string closed = error_of(with_line(
+      kTopLeft, std::string(kTopLeft) + "\n    - {lat: -27.3892765, lon: 152.8727722}"));
+  const std::string fifth = "trial.yaml:" + std::to_string(line_of(shipped_yaml(), kTopLeft) + 1) +
+                            ":7: survey.corners[4]: corners 0 and 4 are the same point (0, 0)";
+  EXPECT_EQ(closed.rfind(fifth, 0), 0U) << closed;
+  EXPECT_NE(closed.find("leave out the repeat of the first corner"), std::string::npos) << closed;
+}
+
+TEST(Scenario, RefusesCollinearSurveyCorners) {
+  // Three corners on one meridian.
+  const std::string what = error_of(
+      "survey:\n"
+      "  corners: [{lat: -27.3892765, lon: 152.8727722}, {lat: -27.389, lon: 152.8727722},\n"
+      "            {lat: -27.3887138, lon: 152.8727722}]\n");
+  EXPECT_EQ(what, "trial.yaml:2:12: survey.corners: the corners are collinear (zero area)");
+}
+
+class ScenarioPlans : public abt::sar::test::ScratchDirectory {};
+
+TEST_F(ScenarioPlans, ABadPolygonFromAPlanNamesThePlan) {
+  // A geofence bow-tie in an otherwise minimal plan.
+  write("bowtie.plan", R"({"fileType": "Plan", "version": 1, "mission": {"items": []},
+    "geoFence": {"polygons": [{"inclusion": true, "polygon":
+      [[-27.3892765, 152.8727722], [-27.3892746, 152.8730164],
+       [-27.3887138, 152.8727722], [-27.3887138, 152.8730164]]}]}})");
+  const std::string what = abt::sar::test::error_of(
+      [&] { (void)parse_scenario("survey:\n  plan: bowtie.plan\n", "plan.yaml", dir_); });
+  const std::string expect = "plan.yaml:2:9: survey.plan: " + (dir_ / "bowtie.plan").string() +
+                             ": the survey polygon: edges 1-2 and 3-0 cross at (";
+  EXPECT_EQ(what.rfind(expect, 0), 0U) << what;
+}
+
 TEST(Scenario, RefusesAKeyGivenTwiceAtTheSecond) {
   const std::string twice =
       with_line("  z_max: 16              # maximum altitude",

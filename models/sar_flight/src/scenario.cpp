@@ -14,6 +14,7 @@
 #include "abt/errors.hpp"
 #include "abt/sar/detail/format.hpp"
 #include "abt/sar/flight/qgc_plan.hpp"
+#include "abt/sar/polygon.hpp"
 #include "yaml_field.hpp"
 
 namespace abt::sar {
@@ -58,12 +59,13 @@ void read_survey(const Field& f, const std::filesystem::path& base, Scenario& ou
   const std::optional<Field> corners = f.get("corners");
   const std::optional<Field> plan = f.get("plan");
   if (corners && plan) plan->fail("give either survey.corners or survey.plan, not both");
+  std::filesystem::path file;
   if (corners) {
     const std::size_t n = corners->size();
     if (n < 3) corners->fail("a survey polygon needs at least 3 corners, got " + std::to_string(n));
     for (std::size_t i = 0; i < n; ++i) out.corners.push_back(read_geo(corners->item(i), false));
   } else if (plan) {
-    std::filesystem::path file = plan->as_string();
+    file = plan->as_string();
     if (file.is_relative()) file = base / file;
     try {
       out.corners = read_plan_polygon(file);
@@ -72,6 +74,20 @@ void read_survey(const Field& f, const std::filesystem::path& base, Scenario& ou
     }
   } else {
     f.fail("needs corners (a list of {lat, lon}) or plan (a QGroundControl .plan file)");
+  }
+  out.frame = LocalFrame(out.corners.front());
+  for (const GeoPoint& corner : out.corners)
+    out.area.push_back(out.frame.to_local(corner).head<2>());
+  // The model refuses such an area too; here the message points at the
+  // corner in the file, or names the plan the polygon came from. A fault at
+  // one corner names a point, in the local frame rather than the file's
+  // degrees.
+  if (const std::optional<PolygonFault> fault = simple_polygon_fault(out.area)) {
+    const bool one = fault->corner != PolygonFault::kNoCorner;
+    const std::string what =
+        fault->what + (one ? "; points are metres east and north of corner 0" : "");
+    if (!corners) plan->fail(file.string() + ": the survey polygon: " + what);
+    (one ? corners->item(fault->corner) : *corners).fail(what);
   }
   f.number_into("altitude", out.survey.altitude, positive, "must be positive");
   f.number_into("speed", out.survey.speed, positive, "must be positive");
@@ -241,9 +257,6 @@ Scenario parse_scenario(std::string_view yaml, std::string_view source,
   out.name = doc.get("name") ? doc.at("name").as_string() : src;
   try {
     read_survey(doc.at("survey"), base, out);
-    out.frame = LocalFrame(out.corners.front());
-    for (const GeoPoint& corner : out.corners)
-      out.area.push_back(out.frame.to_local(corner).head<2>());
     if (const std::optional<Field> home = doc.get("home")) {
       out.home = read_geo(*home, true);
     } else {

@@ -10,6 +10,9 @@
 /// Every value is checked when the file is read; a bad one is reported with
 /// the file, the line and the key, for example
 ///     trial.yaml:14:10: planner.z_min: must be below planner.z_max (16), got 18
+/// So is a key given twice in one mapping, and a survey polygon that is not
+/// a simple polygon (abt/sar/polygon.hpp: crossing edges, a repeated corner,
+/// collinear corners).
 
 #include <filesystem>
 #include <string>
