@@ -5,11 +5,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <random>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #include "abt/errors.hpp"
 #include "sar/sar_test_support.hpp"
@@ -199,9 +201,9 @@ TEST(Scenario, RefusesCrossingSurveyEdgesAtTheCorner) {
       with_line(kTopRight, "{lat: -27.3887138, lon: 152.8727722}  # top right"), kTopLeft,
       "{lat: -27.3887138, lon: 152.8730164}  # top left");
   const std::string what = error_of(bowtie);
-  EXPECT_EQ(what.rfind(at_shipped(kTopLeft, 7) + "survey.corners[3]: edges 1-2 and 3-0 cross at (",
-                       0),
-            0U)
+  EXPECT_EQ(
+      what.rfind(at_shipped(kTopLeft, 7) + "survey.corners[3]: edges 1-2 and 3-0 cross at (", 0),
+      0U)
       << what;
   // Half way up the 62.35 m side, a little off the middle (the bottom edge
   // is not quite parallel to the top).
@@ -217,8 +219,8 @@ TEST(Scenario, RefusesARepeatedSurveyCornerAtTheSecond) {
                       "survey.corners[2]: corners 0 and 2 are the same point (0, 0); points are "
                       "metres east and north of corner 0");
   // The first corner again at the end: the polygon closes by itself.
-  const std::string closed = error_of(with_line(
-      kTopLeft, std::string(kTopLeft) + "\n    - {lat: -27.3892765, lon: 152.8727722}"));
+  const std::string closed = error_of(
+      with_line(kTopLeft, std::string(kTopLeft) + "\n    - {lat: -27.3892765, lon: 152.8727722}"));
   const std::string fifth = "trial.yaml:" + std::to_string(line_of(shipped_yaml(), kTopLeft) + 1) +
                             ":7: survey.corners[4]: corners 0 and 4 are the same point (0, 0)";
   EXPECT_EQ(closed.rfind(fifth, 0), 0U) << closed;
@@ -250,9 +252,8 @@ TEST_F(ScenarioPlans, ABadPolygonFromAPlanNamesThePlan) {
 }
 
 TEST(Scenario, RefusesAKeyGivenTwiceAtTheSecond) {
-  const std::string twice =
-      with_line("  z_max: 16              # maximum altitude",
-                "  z_max: 16              # maximum altitude\n  z_min: 6");
+  const std::string twice = with_line("  z_max: 16              # maximum altitude",
+                                      "  z_max: 16              # maximum altitude\n  z_min: 6");
   EXPECT_EQ(error_of(twice),
             "trial.yaml:" + std::to_string(line_of(shipped_yaml(), "  z_max: 16") + 1) +
                 ":3: planner.z_min: the key is given twice in one mapping (first on line " +
@@ -275,6 +276,40 @@ TEST(Scenario, RefusesAKeyGivenTwiceAtTheSecond) {
                 std::to_string(line_of(shipped_yaml(), "{name: L1, position")) + ")");
   // The same key in two mappings is no repeat.
   EXPECT_NO_THROW((void)parse_scenario(shipped_yaml(), "trial.yaml"));
+}
+
+TEST(Scenario, CameraReachIsTheFootprintsFarthestCornerAtZMax) {
+  const abt::sar::Scenario s = abt::sar::default_scenario();
+  // The RGB camera at 16 m: a 7.01 x 5.17 m footprint about the UAV.
+  EXPECT_NEAR(abt::sar::camera_reach(s), 0.5 * 16.0 / 4.7 * std::hypot(2.06, 1.52), 1e-12);
+}
+
+TEST(Scenario, RefusesAnObstacleBeyondTheCamerasReach) {
+  const char* tree = "{name: tree, centre: [12.0, 44.0], radius: 2.5, base: 0, height: 5.0}";
+  const char* car = "{name: car, min: [15.0, 17.0, 0.0], max: [16.8, 21.5, 1.5]}";
+  // 440 m north instead of 44: the top edge is at y = 62.35.
+  const std::string far_tree = error_of(
+      with_line(tree, "{name: tree, centre: [12.0, 440.0], radius: 2.5, base: 0, height: 5.0}"));
+  EXPECT_EQ(far_tree.rfind(at_shipped(tree, 7) + "obstacles.cylinders[0]: 'tree' lies 375.", 0), 0U)
+      << far_tree;
+  EXPECT_NE(far_tree.find("m outside the survey area's bounding box, beyond the 4.4 m the camera "
+                          "sees past its edge at planner.z_max (16 m): is a coordinate wrong?"),
+            std::string::npos)
+      << far_tree;
+  const std::string far_car =
+      error_of(with_line(car, "{name: car, min: [150.0, 17.0, 0.0], max: [151.8, 21.5, 1.5]}"));
+  EXPECT_EQ(far_car.rfind(at_shipped(car, 7) + "obstacles.boxes[0]: 'car' lies 125.", 0), 0U)
+      << far_car;
+  // Beside the area, partly outside it, or just within reach: all accepted.
+  for (const std::pair<const char*, const char*>& near : {
+           std::pair{tree, "{name: tree, centre: [12.0, 66.0], radius: 1.0, base: 0, height: 5.0}"},
+           std::pair{tree, "{name: tree, centre: [-6.0, 30.0], radius: 2.5, base: 0, height: 5.0}"},
+           std::pair{car, "{name: car, min: [-3.0, 17.0, 0.0], max: [1.0, 21.5, 1.5]}"},
+           std::pair{car, "{name: car, min: [27.0, -3.0, 0.0], max: [29.0, -2.0, 1.5]}"},
+       }) {
+    EXPECT_NO_THROW((void)parse_scenario(with_line(near.first, near.second), "trial.yaml"))
+        << near.second;
+  }
 }
 
 TEST(Scenario, MissingFilesAreNamed) {

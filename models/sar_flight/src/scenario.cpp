@@ -175,6 +175,14 @@ void read_reward(const Field& f, RewardConstants& k) {
   f.number_into("overlap", k.overlap, any, "");
 }
 
+/// An obstacle beyond the camera's reach of the area is refused at its entry.
+void check_reach(const Field& f, const Scenario& out, const std::string& name,
+                 const Eigen::Vector2d& low, const Eigen::Vector2d& high, double radius) {
+  if (const std::optional<std::string> why = beyond_camera_reach(out, low, high, radius)) {
+    f.fail("'" + name + "' " + *why);
+  }
+}
+
 void read_obstacles(const Field& f, const std::filesystem::path& base, Scenario& out) {
   f.only_keys({"resolution", "octomap", "boxes", "cylinders"});
   f.number_into("resolution", out.scene.resolution, positive, "must be positive");
@@ -196,6 +204,7 @@ void read_obstacles(const Field& f, const std::filesystem::path& base, Scenario&
       if ((box.min.array() > box.max.array()).any()) {
         b.at("max").fail("every coordinate of max must be >= min");
       }
+      check_reach(b, out, box.name, box.min.head<2>(), box.max.head<2>(), 0.0);
       out.scene.boxes.push_back(std::move(box));
     }
   }
@@ -211,6 +220,7 @@ void read_obstacles(const Field& f, const std::filesystem::path& base, Scenario&
       c.number_into("base", cylinder.base, any, "");
       cylinder.height = c.at("height").as_number();
       if (cylinder.height <= 0.0) c.at("height").fail("must be positive");
+      check_reach(c, out, cylinder.name, cylinder.centre, cylinder.centre, cylinder.radius);
       out.scene.cylinders.push_back(std::move(cylinder));
     }
   }
@@ -308,6 +318,32 @@ Scenario load_scenario(const std::filesystem::path& path) {
 std::string_view default_scenario_yaml() { return kDefaultScenarioYaml; }
 
 Scenario default_scenario() { return parse_scenario(kDefaultScenarioYaml, "<built-in>"); }
+
+double camera_reach(const Scenario& scenario) {
+  const FootprintExtent e = footprint_extent(scenario.camera, scenario.settings.z_max);
+  return std::hypot(std::max(std::abs(e.left), std::abs(e.right)),
+                    std::max(std::abs(e.back), std::abs(e.front)));
+}
+
+std::optional<std::string> beyond_camera_reach(const Scenario& scenario, const Eigen::Vector2d& low,
+                                               const Eigen::Vector2d& high, double radius) {
+  if (scenario.area.empty()) return std::nullopt;
+  Eigen::Vector2d area_low = scenario.area.front();
+  Eigen::Vector2d area_high = area_low;
+  for (const Eigen::Vector2d& corner : scenario.area) {
+    area_low = area_low.cwiseMin(corner);
+    area_high = area_high.cwiseMax(corner);
+  }
+  const Eigen::Vector2d apart =
+      (area_low - high).cwiseMax(low - area_high).cwiseMax(Eigen::Vector2d::Zero());
+  const double gap = apart.norm() - radius;
+  const double reach = camera_reach(scenario);
+  if (!(gap > reach)) return std::nullopt;
+  const auto metres = [](double v) { return detail::format_number(std::round(v * 10.0) / 10.0); };
+  return "lies " + metres(gap) + " m outside the survey area's bounding box, beyond the " +
+         metres(reach) + " m the camera sees past its edge at planner.z_max (" +
+         detail::format_number(scenario.settings.z_max) + " m): is a coordinate wrong?";
+}
 
 SearchProblem make_problem(const Scenario& scenario) {
   SearchProblem problem;

@@ -20,17 +20,42 @@ using detail::Field;
 const auto positive = [](double v) { return v > 0.0; };
 const auto non_negative = [](double v) { return v >= 0.0; };
 
-void read_world(const Field& f, WorldSettings& w) {
+/// The obstacle (named as the scenario names it) whose shape holds `p` at
+/// the victim's height, allowing a voxel for the map's rounding; "an
+/// obstacle of the occupancy map" when no shape does (an OctoMap file).
+std::string obstacle_at(const Scenario& scenario, const Eigen::Vector2d& p) {
+  const double slack = scenario.occupancy.resolution();
+  const double z = kVictimBodyHeight;
+  for (const Box& b : scenario.scene.boxes) {
+    const bool over = (p.array() >= b.min.head<2>().array() - slack).all() &&
+                      (p.array() <= b.max.head<2>().array() + slack).all();
+    if (over && b.min.z() <= z + slack && b.max.z() >= z - slack) return "the obstacle '" + b.name + "'";
+  }
+  for (const Cylinder& c : scenario.scene.cylinders) {
+    if ((p - c.centre).norm() <= c.radius + slack && c.base <= z + slack &&
+        c.base + c.height >= z - slack) {
+      return "the obstacle '" + c.name + "'";
+    }
+  }
+  return "an obstacle of the occupancy map";
+}
+
+void read_world(const Field& f, const Scenario& scenario, WorldSettings& w) {
   f.only_keys({"sites", "look_alikes", "victim", "match_radius", "wind", "gnss"});
   if (const std::optional<Field> sites = f.get("sites")) {
     w.sites.clear();
     for (std::size_t i = 0; i < sites->size(); ++i) {
       const Field s = sites->item(i);
       s.only_keys({"name", "position"});
-      VictimSite site{s.at("name").as_string(), s.at("position").as_vector<2>()};
+      const Field position = s.at("position");
+      VictimSite site{s.at("name").as_string(), position.as_vector<2>()};
       for (const VictimSite& other : w.sites) {
         if (other.name == site.name)
           s.at("name").fail("the site '" + site.name + "' is listed twice");
+      }
+      if (const std::optional<std::string> fault = victim_site_fault(scenario, site.position)) {
+        position.fail("the site '" + site.name + "' at " + detail::format_point(site.position) +
+                      " " + *fault);
       }
       w.sites.push_back(std::move(site));
     }
@@ -45,6 +70,10 @@ void read_world(const Field& f, WorldSettings& w) {
           l.get("name") ? l.at("name").as_string() : "look-alike " + std::to_string(i);
       look_alike.centre = l.at("centre").as_vector<2>();
       l.number_into("radius", look_alike.radius, positive, "must be positive");
+      if (const std::optional<std::string> why = beyond_camera_reach(
+              scenario, look_alike.centre, look_alike.centre, look_alike.radius)) {
+        l.fail("'" + look_alike.name + "' " + *why);
+      }
       w.look_alikes.push_back(std::move(look_alike));
     }
   }
@@ -85,19 +114,22 @@ SimScenario parse_sim_scenario(std::string_view yaml, std::string_view source,
   const std::string src(source);
   try {
     const Field doc(detail::load_yaml(yaml, src), src, "");
-    if (const std::optional<Field> world = doc.get("world")) read_world(*world, out.world);
+    if (const std::optional<Field> world = doc.get("world")) read_world(*world, out, out.world);
   } catch (const YAML::Exception& e) {
     detail::raise<InvalidArgument>(src + ": " + e.what());
   }
   out.world.validate(src + ": world");
-  for (const VictimSite& site : out.world.sites) {
-    if (!angle_sum_contains(out.area, site.position)) {
-      detail::raise<InvalidArgument>(src + ": world.sites: " + site.name + " at " +
-                                     detail::format_point(site.position) +
-                                     " is outside the survey area");
-    }
-  }
   return out;
+}
+
+std::optional<std::string> victim_site_fault(const Scenario& scenario,
+                                             const Eigen::Vector2d& position) {
+  if (!position.allFinite()) return "is not finite";
+  if (!angle_sum_contains(scenario.area, position)) return "is outside the survey area";
+  if (scenario.occupancy.collides({position.x(), position.y(), kVictimBodyHeight}, 0.0)) {
+    return "is inside " + obstacle_at(scenario, position);
+  }
+  return std::nullopt;
 }
 
 SimScenario load_sim_scenario(const std::filesystem::path& path) {

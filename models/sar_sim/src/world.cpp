@@ -19,7 +19,7 @@ namespace {
 /// ground itself never blocks a ray.
 constexpr int kLengthSamples = 5;
 constexpr int kWidthSamples = 3;
-constexpr double kBodyHeight = 0.1;
+constexpr double kBodyHeight = kVictimBodyHeight;
 
 [[noreturn]] void reject(const std::string& field, const std::string& why, double got) {
   detail::raise<InvalidArgument>(field + ": " + why + ", got " + detail::format_number(got));

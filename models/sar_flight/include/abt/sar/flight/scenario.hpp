@@ -10,11 +10,13 @@
 /// Every value is checked when the file is read; a bad one is reported with
 /// the file, the line and the key, for example
 ///     trial.yaml:14:10: planner.z_min: must be below planner.z_max (16), got 18
-/// So is a key given twice in one mapping, and a survey polygon that is not
-/// a simple polygon (abt/sar/polygon.hpp: crossing edges, a repeated corner,
-/// collinear corners).
+/// So is a key given twice in one mapping, a survey polygon that is not a
+/// simple polygon (abt/sar/polygon.hpp: crossing edges, a repeated corner,
+/// collinear corners), and an obstacle beyond the camera's reach of the area
+/// (beyond_camera_reach).
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -70,6 +72,25 @@ struct Scenario {
 
 /// The shipped default scenario's YAML text.
 [[nodiscard]] std::string_view default_scenario_yaml();
+
+/// How far past the survey area's edge the camera sees from above it: the
+/// distance from the point below the UAV to the farthest corner of the
+/// footprint at planner.z_max (m; 4.35 for the RGB camera at 16 m).
+[[nodiscard]] double camera_reach(const Scenario& scenario);
+
+/// The rule for obstacles and look-alikes placed outside the survey area.
+/// Something on the ground that covers the rectangle [low, high] grown by
+/// `radius` (local metres) is refused when its gap to the survey area's
+/// bounding box is more than camera_reach(): from anywhere above the area the
+/// camera cannot see it, it cannot hide the victim, and the UAV, which the
+/// guard keeps inside the area, cannot fly into it, so it is almost surely a
+/// coordinate mistake. Anything nearer, partly outside or beside the area is
+/// accepted. Returns why ("lies 212.4 m outside the survey area's bounding
+/// box, ..."), or nullopt when it is within reach.
+[[nodiscard]] std::optional<std::string> beyond_camera_reach(const Scenario& scenario,
+                                                             const Eigen::Vector2d& low,
+                                                             const Eigen::Vector2d& high,
+                                                             double radius = 0.0);
 
 /// The planner's problem for a scenario: the victim prior over the whole
 /// area (or as the scenario says) and the UAV at the scenario's start, with

@@ -28,6 +28,11 @@
 
 namespace abt::sar {
 
+/// How high above the ground the world samples the victim's body (m): its
+/// sight lines to the camera start there, and a victim site is inside an
+/// obstacle when the occupancy map is occupied at that height.
+inline constexpr double kVictimBodyHeight = 0.1;
+
 /// Something on the ground the detector may report as a person (the car of
 /// the paper's trial): a disc of `radius` about `centre`.
 struct LookAlike {
