@@ -98,7 +98,8 @@ constexpr const char* kL2 = "{name: L2, position: [9.0, 45.0]}";
 
 TEST(SimScenario, RefusesASiteOutsideTheAreaOrInsideAnObstacleAtItsPosition) {
   // "    - {name: L2, position: [9.0, 45.0]}": the position at column 28.
-  const std::string at = "trial.yaml:" + std::to_string(line_of(kL2)) + ":28: world.sites[1].position: ";
+  const std::string at =
+      "trial.yaml:" + std::to_string(line_of(kL2)) + ":28: world.sites[1].position: ";
   EXPECT_EQ(error_of(with_line(kL2, "{name: L2, position: [9.0, 90.0]}")),
             at + "the site 'L2' at (9, 90) is outside the survey area");
   // Under the tree's canopy (a 2.5 m cylinder about (12, 44)) and in the car.
@@ -129,8 +130,10 @@ TEST(SimScenario, VictimSiteFaultIsTheRuleOfTheSites) {
 
 TEST(SimScenario, RefusesALookAlikeBeyondTheCamerasReach) {
   const char* car = "{name: car, centre: [15.9, 19.25], radius: 2.4}";
-  const std::string what = error_of(with_line(car, "{name: car, centre: [15.9, 192.5], radius: 2.4}"));
-  const std::string at = "trial.yaml:" + std::to_string(line_of(car)) + ":7: world.look_alikes[0]: ";
+  const std::string what =
+      error_of(with_line(car, "{name: car, centre: [15.9, 192.5], radius: 2.4}"));
+  const std::string at =
+      "trial.yaml:" + std::to_string(line_of(car)) + ":7: world.look_alikes[0]: ";
   EXPECT_EQ(what.rfind(at + "'car' lies 127.", 0), 0U) << what;
   EXPECT_NE(what.find("beyond the 4.4 m the camera sees past its edge at planner.z_max (16 m)"),
             std::string::npos)
