@@ -12,6 +12,7 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <exception>
@@ -20,6 +21,8 @@
 #include <iostream>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <system_error>
 #include <vector>
 
 #include "abt/sar/flight/lawnmower.hpp"
@@ -28,6 +31,7 @@
 #include "abt/sar/sim/evaluation.hpp"
 #include "abt/sar/sim/mission.hpp"
 #include "abt/sar/sim/report.hpp"
+#include "abt/sar/sim/scenario.hpp"
 #include "abt/sar/sim/vehicle.hpp"
 #include "abt/support/format.hpp"
 #include "abt/support/progress.hpp"
@@ -111,21 +115,52 @@ std::vector<FlightMode> modes_of(const Options& o) {
   return modes;
 }
 
-/// A site name of the scenario, "random", or "x,y" in local metres.
+/// A finite number that is the whole of `text` (no sign of '+', no spaces).
+std::optional<double> whole_number(std::string_view text) {
+  double value = 0.0;
+  const char* end = text.data() + text.size();
+  const auto [stop, error] = std::from_chars(text.data(), end, value);
+  if (text.empty() || error != std::errc{} || stop != end || !std::isfinite(value)) {
+    return std::nullopt;
+  }
+  return value;
+}
+
+/// A site name of the scenario, "none", or "x,y" in local metres (exactly
+/// two finite numbers), where the victim can lie.
 std::optional<Eigen::Vector2d> victim_at(const SimScenario& scenario, const std::string& site) {
   const auto comma = site.find(',');
   if (comma != std::string::npos) {
-    try {
-      std::size_t used = 0;
-      const double x = std::stod(site.substr(0, comma), &used);
-      const double y = std::stod(site.substr(comma + 1));
-      if (std::isfinite(x) && std::isfinite(y)) return Eigen::Vector2d{x, y};
-    } catch (const std::exception&) {
+    const std::optional<double> x = whole_number(std::string_view(site).substr(0, comma));
+    const std::optional<double> y = whole_number(std::string_view(site).substr(comma + 1));
+    if (!x || !y) {
+      throw UsageError("--site " + site +
+                       ": expected a site name or x,y, two finite numbers in metres (such as "
+                       "12.5,30)");
     }
-    throw UsageError("--site " + site + ": expected a site name or x,y in metres");
+    const Eigen::Vector2d position{*x, *y};
+    if (const std::optional<std::string> fault = victim_site_fault(scenario, position)) {
+      throw UsageError("--site " + site + ": (" + abt::support::format_number(*x) + ", " +
+                       abt::support::format_number(*y) + ") " + *fault);
+    }
+    return position;
   }
   if (site == "none") return std::nullopt;
-  return scenario.world.site(site).position;
+  try {
+    return scenario.world.site(site).position;
+  } catch (const abt::InvalidArgument& e) {
+    throw UsageError("--site " + site + ": " + e.what());
+  }
+}
+
+/// The sites a command flies without --site: the scenario's own.
+std::vector<std::string> scenario_sites(const SimScenario& scenario) {
+  std::vector<std::string> names;
+  for (const VictimSite& site : scenario.world.sites) names.push_back(site.name);
+  if (names.empty()) {
+    throw UsageError("the scenario has no world.sites: give --site (random, none or x,y)");
+  }
+  return names;
 }
 
 std::ofstream open_out(const fs::path& path) {
@@ -160,7 +195,7 @@ int run_command(const Options& o) {
   if (modes.size() != 1)
     throw UsageError("run flies one mode: give --mode mission|offboard|hybrid");
   settings.mode = modes.front();
-  const std::string site = o.sites.empty() ? "L1" : o.sites.front();
+  const std::string site = o.sites.empty() ? scenario_sites(scenario).front() : o.sites.front();
   const std::optional<Eigen::Vector2d> victim = site == kRandomSite
                                                     ? std::optional(random_victim(scenario, o.seed))
                                                     : victim_at(scenario, site);
@@ -217,7 +252,10 @@ int evaluate_command(const Options& o) {
   const MissionSettings settings = mission_settings(o, scenario);
   EvaluationPlan plan;
   plan.modes = modes_of(o);
-  if (!o.sites.empty()) plan.sites = o.sites;
+  plan.sites = o.sites.empty() ? scenario_sites(scenario) : o.sites;
+  for (const std::string& site : plan.sites) {
+    if (site != kRandomSite) (void)victim_at(scenario, site);
+  }
   plan.runs = o.runs;
   plan.seed = o.seed;
   plan.threads = o.threads;
@@ -302,7 +340,7 @@ int onboard_command(const Options& o) {
   const std::uint64_t seed = o.onboard_seed.value_or(config.seed);
   // The scenario's world section, for the simulated vehicle.
   const SimScenario scenario = with_world(config.scenario);
-  const std::string site = o.sites.empty() ? "L1" : o.sites.front();
+  const std::string site = o.sites.empty() ? scenario_sites(scenario).front() : o.sites.front();
   const std::optional<Eigen::Vector2d> victim = site == kRandomSite
                                                     ? std::optional(random_victim(scenario, seed))
                                                     : victim_at(scenario, site);
@@ -424,7 +462,8 @@ int main(int argc, char** argv) {
   common(run);
   planner(run);
   run->add_option("--site", o.sites,
-                  "Victim site: a scenario site (L1, L2), random, none, or x,y in local metres")
+                  "Victim site: a site of the scenario's world.sites (default: its first, L1 in "
+                  "the built-in), random, none, or x,y in local metres")
       ->expected(1)
       ->type_name("SITE");
   run->add_option("--particles-at", o.particle_steps, "Planner steps to draw the belief at")
@@ -433,7 +472,9 @@ int main(int argc, char** argv) {
       app.add_subcommand("evaluate", "The paper's tables over N runs per mode and site");
   common(eval);
   planner(eval);
-  eval->add_option("--site", o.sites, "Victim sites: scenario sites (default L1,L2) or random")
+  eval->add_option("--site", o.sites,
+                   "Victim sites: sites of the scenario's world.sites or random (default: all of "
+                   "the scenario's sites, L1,L2 in the built-in)")
       ->delimiter(',')
       ->type_name("SITE[,SITE...]");
   eval->add_option("--runs", o.runs, "Runs per mode and site")->capture_default_str();
@@ -451,7 +492,9 @@ int main(int argc, char** argv) {
   onboard->add_option("--mode", o.modes, "Flight mode (default: the configuration's)")
       ->expected(1)
       ->type_name("MODE");
-  onboard->add_option("--site", o.sites, "Victim site: L1, L2, random, none or x,y (default L1)")
+  onboard->add_option("--site", o.sites,
+                      "Victim site: a site of the scenario's world.sites (default: its first), "
+                      "random, none or x,y in local metres")
       ->expected(1)
       ->type_name("SITE");
   onboard->add_option("--seed", o.onboard_seed, "Seed (default: the configuration's)");

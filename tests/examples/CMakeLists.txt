@@ -44,6 +44,42 @@ if(TARGET sar-mission)
     COMMAND sar-mission run --scenario "${_sar_out}/missing.yaml")
   set_tests_properties(examples.sar_mission.bad_scenario PROPERTIES
     PASS_REGULAR_EXPRESSION "missing\\.yaml: cannot open the scenario file")
+  # --site x,y: two whole numbers, and a place where the victim can lie.
+  foreach(_case
+      "5abc,6|expected a site name or x,y, two finite numbers in metres"
+      "1,2,3|expected a site name or x,y, two finite numbers in metres"
+      "12,44|\\(12, 44\\) is inside the obstacle 'tree'"
+      "90,10|\\(90, 10\\) is outside the survey area")
+    string(REPLACE "|" ";" _case "${_case}")
+    list(GET _case 0 _site)
+    list(GET _case 1 _expect)
+    string(MAKE_C_IDENTIFIER "${_site}" _name)
+    add_test(NAME examples.sar_mission.bad_site_${_name}
+      COMMAND sar-mission run --mode mission --site ${_site} --out "${_sar_out}/bad-site")
+    set_tests_properties(examples.sar_mission.bad_site_${_name} PROPERTIES
+      PASS_REGULAR_EXPRESSION "sar-mission: error: --site ${_site}: ${_expect}")
+  endforeach()
+  # A scenario with its own site names: evaluate and run fly them without
+  # --site. A key given twice is refused at its second place.
+  string(CONCAT _own "survey:\n  corners: [{lat: -27.3892765, lon: 152.8727722}, {lat: -27.3892746, lon: 152.8730164},\n"
+           "            {lat: -27.3887138, lon: 152.8730164}, {lat: -27.3887138, lon: 152.8727722}]\n")
+  file(WRITE "${_sar_out}/own-sites.yaml" "${_own}"
+       "world:\n  sites:\n    - {name: open, position: [20, 8]}\n    - {name: edge, position: [2, 60]}\n")
+  add_test(NAME examples.sar_mission.evaluate_own_sites
+    COMMAND sar-mission evaluate --scenario "${_sar_out}/own-sites.yaml" --runs 1 --mode mission
+            --episodes 50 --boot-episodes 100 --no-progress --out "${_sar_out}/own-sites")
+  set_tests_properties(examples.sar_mission.evaluate_own_sites PROPERTIES
+    PASS_REGULAR_EXPRESSION "\\| mission \\(open\\) \\| 1 \\|.*\\| mission \\(edge\\) \\| 1 \\|.*2 runs in")
+  add_test(NAME examples.sar_mission.run_own_first_site
+    COMMAND sar-mission run --scenario "${_sar_out}/own-sites.yaml" --mode mission
+            --out "${_sar_out}/own-run")
+  set_tests_properties(examples.sar_mission.run_own_first_site PROPERTIES
+    PASS_REGULAR_EXPRESSION "mission mode, victim open,")
+  file(WRITE "${_sar_out}/twice.yaml" "${_own}" "  altitude: 16\n  altitude: 12\n")
+  add_test(NAME examples.sar_mission.key_twice
+    COMMAND sar-mission plan --scenario "${_sar_out}/twice.yaml" --out "${_sar_out}/twice.plan")
+  set_tests_properties(examples.sar_mission.key_twice PROPERTIES
+    PASS_REGULAR_EXPRESSION "twice\\.yaml:5:3: survey\\.altitude: the key is given twice in one mapping \\(first on line 4\\)")
 endif()
 
 # embed: the solver inside a host's fixed-rate loop. The checks are on what it
