@@ -14,6 +14,9 @@ abt_add_gtest(NAME abt_sar_flight_tests
   LIBS abt::sar_flight
   LABELS flight)
 target_include_directories(abt_sar_flight_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/..")
+# The written .plan is checked as JSON.
+find_package(nlohmann_json 3.2 REQUIRED CONFIG)
+target_link_libraries(abt_sar_flight_tests PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(abt_sar_flight_tests PRIVATE
   ABT_SAR_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   ABT_SAR_FLIGHT_DIR="${PROJECT_SOURCE_DIR}/models/sar_flight")

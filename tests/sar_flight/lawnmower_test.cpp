@@ -13,6 +13,7 @@
 #include <vector>
 
 #include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
 
 #include "abt/sar/camera.hpp"
 #include "abt/sar/geodesy.hpp"
@@ -468,17 +469,34 @@ TEST_F(MissionPlan, WrittenPlanHasQGroundControlsLayout) {
                             R"("type": "SimpleItem")", R"("autoContinue": true)"}) {
     EXPECT_TRUE(contains(text, field)) << field;
   }
-  // DO_CHANGE_SPEED first, then one NAV_WAYPOINT (relative altitude) per waypoint.
-  const auto count = [&](const std::string& part) {
-    std::size_t n = 0;
-    for (auto at = text.find(part); at != std::string::npos; at = text.find(part, at + 1)) ++n;
-    return n;
-  };
-  EXPECT_EQ(count(R"("command": 178)"), 1U);
-  EXPECT_EQ(count(R"("command": 16)"), waypoints.size());
-  EXPECT_EQ(count(R"("frame": 3)"), waypoints.size());
-  EXPECT_LT(text.find(R"("command": 178)"), text.find(R"("command": 16)"));
-  EXPECT_TRUE(contains(text, R"("doJumpId": )" + std::to_string(waypoints.size() + 1)));
+  // As QGroundControl plans a multirotor survey: NAV_TAKEOFF (22) at home to
+  // the survey altitude, DO_CHANGE_SPEED (178), one NAV_WAYPOINT (16) per
+  // waypoint, all altitudes relative to home (frame 3), and
+  // NAV_RETURN_TO_LAUNCH (20) last.
+  const nlohmann::json items = nlohmann::json::parse(text).at("mission").at("items");
+  ASSERT_EQ(items.size(), waypoints.size() + 3);
+  const nlohmann::json& takeoff = items.front();
+  EXPECT_EQ(takeoff.at("command"), 22);
+  EXPECT_EQ(takeoff.at("frame"), 3);
+  const nlohmann::json& up = takeoff.at("params");
+  ASSERT_EQ(up.size(), 7U);
+  EXPECT_EQ(up[3], nullptr);  // yaw: unchanged
+  EXPECT_DOUBLE_EQ(up[4].get<double>(), paper().home.latitude_deg);
+  EXPECT_DOUBLE_EQ(up[5].get<double>(), paper().home.longitude_deg);
+  EXPECT_DOUBLE_EQ(up[6].get<double>(), waypoints.front().z());
+  EXPECT_EQ(items[1].at("command"), 178);
+  for (std::size_t i = 0; i < waypoints.size(); ++i) {
+    EXPECT_EQ(items[i + 2].at("command"), 16) << i;
+    EXPECT_EQ(items[i + 2].at("frame"), 3) << i;
+  }
+  const nlohmann::json& home = items.back();
+  EXPECT_EQ(home.at("command"), 20);
+  EXPECT_EQ(home.at("frame"), 2);
+  EXPECT_EQ(home.at("params"), nlohmann::json::array({0, 0, 0, 0, 0, 0, 0}));
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    EXPECT_EQ(items[i].at("type"), "SimpleItem");
+    EXPECT_EQ(items[i].at("doJumpId"), i + 1);
+  }
 }
 
 TEST_F(MissionPlan, ReadsTheWaypointsOfAQGroundControlSurvey) {

@@ -129,6 +129,8 @@ Leg leg_on(std::span<const Eigen::Vector2d> polygon, const Eigen::Vector2d& alon
 
 /// MAVLink commands and frames of the items written and read.
 constexpr int kNavWaypoint = 16;
+constexpr int kNavReturnToLaunch = 20;
+constexpr int kNavTakeoff = 22;
 constexpr int kDoChangeSpeed = 178;
 constexpr int kFrameMission = 2;
 constexpr int kFrameGlobalRelativeAlt = 3;
@@ -350,6 +352,12 @@ void write_mission_plan(const std::filesystem::path& path,
                      {"doJumpId", jump++},
                      {"autoContinue", true}});
   };
+  // NAV_TAKEOFF where the vehicle stands, up to the survey's altitude, as
+  // QGroundControl plans a multirotor's (launch and takeoff at one place):
+  // no pitch (a fixed wing's), yaw unchanged (NaN: null).
+  simple_item(kNavTakeoff, kFrameGlobalRelativeAlt,
+              json::array({0, 0, 0, nullptr, home.latitude_deg, home.longitude_deg,
+                           waypoints.front().z()}));
   // DO_CHANGE_SPEED: ground speed, no throttle change.
   simple_item(kDoChangeSpeed, kFrameMission,
               json::array({kSpeedTypeGround, speed, -1, 0, 0, 0, 0}));
@@ -359,6 +367,9 @@ void write_mission_plan(const std::filesystem::path& path,
     simple_item(kNavWaypoint, kFrameGlobalRelativeAlt,
                 json::array({0, 0, 0, nullptr, g.latitude_deg, g.longitude_deg, waypoint.z()}));
   }
+  // NAV_RETURN_TO_LAUNCH: back home at the autopilot's return altitude, and
+  // land; it has no parameters.
+  simple_item(kNavReturnToLaunch, kFrameMission, json::array({0, 0, 0, 0, 0, 0, 0}));
 
   json fence = json::array();
   for (const Eigen::Vector2d& corner : polygon) {

@@ -62,9 +62,11 @@ struct LawnmowerSettings {
 /// The length of a path through the points (m).
 [[nodiscard]] double path_length(std::span<const Eigen::Vector3d> points);
 
-/// Writes a QGroundControl plan (JSON, fileType "Plan", version 1) holding
-/// the waypoints as NAV_WAYPOINT items at `speed` (a DO_CHANGE_SPEED item
-/// first), the survey polygon as an inclusion geofence, and `home` as the
+/// Writes a QGroundControl plan (JSON, fileType "Plan", version 1) of the
+/// mission as QGroundControl plans a multirotor survey: a NAV_TAKEOFF item
+/// at `home` up to the first waypoint's altitude, a DO_CHANGE_SPEED item to
+/// `speed`, the waypoints as NAV_WAYPOINT items, and NAV_RETURN_TO_LAUNCH
+/// last; with the survey polygon as an inclusion geofence and `home` as the
 /// planned home position. Altitudes are relative to home. Throws
 /// abt::InvalidArgument naming the path when it cannot be written.
 void write_mission_plan(const std::filesystem::path& path,
@@ -74,7 +76,8 @@ void write_mission_plan(const std::filesystem::path& path,
 
 /// The waypoints of a plan, local frame: every NAV_WAYPOINT (command 16)
 /// SimpleItem in order, including those inside a survey ComplexItem's
-/// TransectStyleComplexItem.Items. Throws abt::InvalidArgument naming the
+/// TransectStyleComplexItem.Items; other items (a takeoff, a return to
+/// launch, camera triggers, speed changes) are passed over. Throws abt::InvalidArgument naming the
 /// file and the JSON path of a bad value, or when the plan has no waypoint.
 [[nodiscard]] std::vector<Eigen::Vector3d> read_mission_waypoints(const std::filesystem::path& path,
                                                                   const LocalFrame& frame);
