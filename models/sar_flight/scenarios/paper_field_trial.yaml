@@ -4,9 +4,10 @@
 # Facility (SERF), Queensland, with a 5 m tree and a parked car.
 #
 # This file is the built-in default scenario and the reference for the format.
-# Every key is optional except survey (corners or plan); a key not listed here
-# is an error. Lengths are metres, angles degrees, times seconds. Local
-# coordinates are East-North-Up metres from the first survey corner.
+# Every key is optional except survey (corners or plan); a key not listed here,
+# or one given twice in a mapping, is an error. Lengths are metres, angles
+# degrees, times seconds. Local coordinates are East-North-Up metres from the
+# first survey corner.
 #
 # Sources: Tab. survey_params_rgb (corners, camera, survey), Tab. initial_conds
 # (planner), Tab. reward_vars (reward). The obstacles' positions and sizes are
@@ -18,8 +19,10 @@ name: SERF field trial (Sandino et al. 2022)
 
 survey:
   # WGS84 polygon, in order; the first corner (bottom left) anchors the local
-  # frame. Instead of corners, `plan: file.plan` reads the survey polygon of
-  # a QGroundControl plan (a path relative to this file).
+  # frame. It must be a simple polygon: no crossing edges, no corner twice
+  # (it closes by itself: do not repeat the first corner at the end), not all
+  # on one line. Instead of corners, `plan: file.plan` reads the survey
+  # polygon of a QGroundControl plan (a path relative to this file).
   corners:
     - {lat: -27.3892765, lon: 152.8727722}  # bottom left
     - {lat: -27.3892746, lon: 152.8730164}  # bottom right
@@ -74,7 +77,10 @@ reward:                  # Tab. reward_vars
 
 obstacles:
   resolution: 0.25       # OctoMap voxel edge
-  # `octomap: file.bt` (or .ot) loads a map instead of the shapes below.
+  # `octomap: file.bt` (or .ot) loads a map instead of the shapes below. A
+  # shape may reach past the survey area, but one wholly farther from the
+  # area's bounding box than the camera sees past its edge at planner.z_max
+  # (4.4 m here) is refused as a coordinate mistake.
   cylinders:
     - {name: tree, centre: [12.0, 44.0], radius: 2.5, base: 0, height: 5.0}
   boxes:
@@ -92,12 +98,14 @@ world:
   # locations only in photographs (Fig. victim_locations); these positions
   # are this project's assumptions, placed as the text describes them: L1
   # in the open, nearer the survey's limits; L2 beside the tree, near the
-  # upper centre, partly hidden by the canopy from some viewpoints.
+  # upper centre, partly hidden by the canopy from some viewpoints. A site
+  # must lie inside the survey area and not inside an obstacle.
   sites:
     - {name: L1, position: [20.0, 8.0]}
     - {name: L2, position: [9.0, 45.0]}
   # Objects the detector takes for a person: the car caused the paper's
-  # false positives. A disc about the car box above.
+  # false positives. A disc about the car box above; like an obstacle, it
+  # must lie within the camera's reach of the survey area.
   look_alikes:
     - {name: car, centre: [15.9, 19.25], radius: 2.4}
   victim: {length: 1.7, width: 0.5}   # an adult lying down, along y
