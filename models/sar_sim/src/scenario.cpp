@@ -29,8 +29,9 @@ std::string obstacle_at(const Scenario& scenario, const Eigen::Vector2d& p) {
   for (const Box& b : scenario.scene.boxes) {
     const bool over = (p.array() >= b.min.head<2>().array() - slack).all() &&
                       (p.array() <= b.max.head<2>().array() + slack).all();
-    if (over && b.min.z() <= z + slack && b.max.z() >= z - slack)
+    if (over && b.min.z() <= z + slack && b.max.z() >= z - slack) {
       return "the obstacle '" + b.name + "'";
+    }
   }
   for (const Cylinder& c : scenario.scene.cylinders) {
     if ((p - c.centre).norm() <= c.radius + slack && c.base <= z + slack &&
