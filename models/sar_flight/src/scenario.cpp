@@ -14,6 +14,7 @@
 #include "abt/errors.hpp"
 #include "abt/sar/detail/format.hpp"
 #include "abt/sar/flight/qgc_plan.hpp"
+#include "abt/sar/polygon.hpp"
 #include "yaml_field.hpp"
 
 namespace abt::sar {
@@ -58,12 +59,13 @@ void read_survey(const Field& f, const std::filesystem::path& base, Scenario& ou
   const std::optional<Field> corners = f.get("corners");
   const std::optional<Field> plan = f.get("plan");
   if (corners && plan) plan->fail("give either survey.corners or survey.plan, not both");
+  std::filesystem::path file;
   if (corners) {
     const std::size_t n = corners->size();
     if (n < 3) corners->fail("a survey polygon needs at least 3 corners, got " + std::to_string(n));
     for (std::size_t i = 0; i < n; ++i) out.corners.push_back(read_geo(corners->item(i), false));
   } else if (plan) {
-    std::filesystem::path file = plan->as_string();
+    file = plan->as_string();
     if (file.is_relative()) file = base / file;
     try {
       out.corners = read_plan_polygon(file);
@@ -72,6 +74,20 @@ void read_survey(const Field& f, const std::filesystem::path& base, Scenario& ou
     }
   } else {
     f.fail("needs corners (a list of {lat, lon}) or plan (a QGroundControl .plan file)");
+  }
+  out.frame = LocalFrame(out.corners.front());
+  for (const GeoPoint& corner : out.corners)
+    out.area.push_back(out.frame.to_local(corner).head<2>());
+  // The model refuses such an area too; here the message points at the
+  // corner in the file, or names the plan the polygon came from. A fault at
+  // one corner names a point, in the local frame rather than the file's
+  // degrees.
+  if (const std::optional<PolygonFault> fault = simple_polygon_fault(out.area)) {
+    const bool one = fault->corner != PolygonFault::kNoCorner;
+    const std::string what =
+        fault->what + (one ? "; points are metres east and north of corner 0" : "");
+    if (!corners) plan->fail(file.string() + ": the survey polygon: " + what);
+    (one ? corners->item(fault->corner) : *corners).fail(what);
   }
   f.number_into("altitude", out.survey.altitude, positive, "must be positive");
   f.number_into("speed", out.survey.speed, positive, "must be positive");
@@ -159,6 +175,14 @@ void read_reward(const Field& f, RewardConstants& k) {
   f.number_into("overlap", k.overlap, any, "");
 }
 
+/// An obstacle beyond the camera's reach of the area is refused at its entry.
+void check_reach(const Field& f, const Scenario& out, const std::string& name,
+                 const Eigen::Vector2d& low, const Eigen::Vector2d& high, double radius) {
+  if (const std::optional<std::string> why = beyond_camera_reach(out, low, high, radius)) {
+    f.fail("'" + name + "' " + *why);
+  }
+}
+
 void read_obstacles(const Field& f, const std::filesystem::path& base, Scenario& out) {
   f.only_keys({"resolution", "octomap", "boxes", "cylinders"});
   f.number_into("resolution", out.scene.resolution, positive, "must be positive");
@@ -180,6 +204,7 @@ void read_obstacles(const Field& f, const std::filesystem::path& base, Scenario&
       if ((box.min.array() > box.max.array()).any()) {
         b.at("max").fail("every coordinate of max must be >= min");
       }
+      check_reach(b, out, box.name, box.min.head<2>(), box.max.head<2>(), 0.0);
       out.scene.boxes.push_back(std::move(box));
     }
   }
@@ -195,6 +220,7 @@ void read_obstacles(const Field& f, const std::filesystem::path& base, Scenario&
       c.number_into("base", cylinder.base, any, "");
       cylinder.height = c.at("height").as_number();
       if (cylinder.height <= 0.0) c.at("height").fail("must be positive");
+      check_reach(c, out, cylinder.name, cylinder.centre, cylinder.centre, cylinder.radius);
       out.scene.cylinders.push_back(std::move(cylinder));
     }
   }
@@ -241,9 +267,6 @@ Scenario parse_scenario(std::string_view yaml, std::string_view source,
   out.name = doc.get("name") ? doc.at("name").as_string() : src;
   try {
     read_survey(doc.at("survey"), base, out);
-    out.frame = LocalFrame(out.corners.front());
-    for (const GeoPoint& corner : out.corners)
-      out.area.push_back(out.frame.to_local(corner).head<2>());
     if (const std::optional<Field> home = doc.get("home")) {
       out.home = read_geo(*home, true);
     } else {
@@ -295,6 +318,32 @@ Scenario load_scenario(const std::filesystem::path& path) {
 std::string_view default_scenario_yaml() { return kDefaultScenarioYaml; }
 
 Scenario default_scenario() { return parse_scenario(kDefaultScenarioYaml, "<built-in>"); }
+
+double camera_reach(const Scenario& scenario) {
+  const FootprintExtent e = footprint_extent(scenario.camera, scenario.settings.z_max);
+  return std::hypot(std::max(std::abs(e.left), std::abs(e.right)),
+                    std::max(std::abs(e.back), std::abs(e.front)));
+}
+
+std::optional<std::string> beyond_camera_reach(const Scenario& scenario, const Eigen::Vector2d& low,
+                                               const Eigen::Vector2d& high, double radius) {
+  if (scenario.area.empty()) return std::nullopt;
+  Eigen::Vector2d area_low = scenario.area.front();
+  Eigen::Vector2d area_high = area_low;
+  for (const Eigen::Vector2d& corner : scenario.area) {
+    area_low = area_low.cwiseMin(corner);
+    area_high = area_high.cwiseMax(corner);
+  }
+  const Eigen::Vector2d apart =
+      (area_low - high).cwiseMax(low - area_high).cwiseMax(Eigen::Vector2d::Zero());
+  const double gap = apart.norm() - radius;
+  const double reach = camera_reach(scenario);
+  if (!(gap > reach)) return std::nullopt;
+  const auto metres = [](double v) { return detail::format_number(std::round(v * 10.0) / 10.0); };
+  return "lies " + metres(gap) + " m outside the survey area's bounding box, beyond the " +
+         metres(reach) + " m the camera sees past its edge at planner.z_max (" +
+         detail::format_number(scenario.settings.z_max) + " m): is a coordinate wrong?";
+}
 
 SearchProblem make_problem(const Scenario& scenario) {
   SearchProblem problem;
