@@ -92,7 +92,7 @@ MissionSettings mission_settings(const Options& o, Scenario& scenario) {
   MissionSettings s;
   s.detector = detector_for(o, scenario);
   scenario.settings =
-      preset_settings(scenario.settings, s.detector, parse_planner_preset(o.preset, "--preset"));
+      preset_settings(scenario, s.detector, parse_planner_preset(o.preset, "--preset"));
   if (o.threshold) {
     if (!(*o.threshold > scenario.settings.zeta_min && *o.threshold <= 1.0)) {
       throw UsageError("--threshold " + abt::support::format_number(*o.threshold) +

@@ -17,6 +17,7 @@ abt_add_gtest(NAME abt_sar_tests
     victim_search_test.cpp
     conformance_test.cpp
     changes_test.cpp
+    sweep_test.cpp
   LIBS abt::sar abt::sar_flight
   LABELS sar)
 # The conformance battery lives in tests/support/.

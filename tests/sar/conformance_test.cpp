@@ -29,9 +29,24 @@ struct VictimSearchInspectionTraits {
   static constexpr std::size_t kWalkLength = 60;
 };
 
+/// Offboard with the sweep action over the built-in lawnmower's legs.
+struct VictimSearchSweepTraits {
+  static abt::sar::VictimSearchModel make() {
+    abt::sar::SearchProblem problem = abt::sar::make_problem(abt::sar::default_scenario());
+    problem.settings.sweep_step = 8.0;
+    problem.start = {2.0, 2.0, 16.0};
+    problem.sweep = {{2.0, 2.0}, {2.0, 60.0}, {7.0, 60.0}, {7.0, 2.0}, {12.0, 2.0}, {12.0, 60.0}};
+    return abt::sar::VictimSearchModel(std::move(problem));
+  }
+  static constexpr std::size_t kWalks = 32;
+  static constexpr std::size_t kWalkLength = 60;
+};
+
 INSTANTIATE_TYPED_TEST_SUITE_P(VictimSearchArea, ModelConformance,
                                ::testing::Types<VictimSearchAreaTraits>);
 INSTANTIATE_TYPED_TEST_SUITE_P(VictimSearchInspection, ModelConformance,
                                ::testing::Types<VictimSearchInspectionTraits>);
+INSTANTIATE_TYPED_TEST_SUITE_P(VictimSearchSweep, ModelConformance,
+                               ::testing::Types<VictimSearchSweepTraits>);
 
 }  // namespace abt::test

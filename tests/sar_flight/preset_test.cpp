@@ -19,29 +19,34 @@ using abt::sar::SearchSettings;
 using abt::sar::test::error_of;
 
 TEST(PlannerPreset, PaperKeepsTheScenariosSettings) {
-  const SearchSettings paper = abt::sar::default_scenario().settings;
+  const abt::sar::Scenario trial = abt::sar::default_scenario();
   const SearchSettings out =
-      preset_settings(paper, DetectorProfile::builtin("thermal"), PlannerPreset::paper);
+      preset_settings(trial, DetectorProfile::builtin("thermal"), PlannerPreset::paper);
   EXPECT_EQ(out.threshold, 0.85);
   EXPECT_EQ(out.reward.confirmation, 50.0);
-  EXPECT_EQ(out.position_noise, paper.position_noise);
+  EXPECT_EQ(out.position_noise, trial.settings.position_noise);
+  EXPECT_EQ(out.sweep_step, 0.0);  // the paper's seven moves
 }
 
 TEST(PlannerPreset, RevisedTakesTheDetectorsThresholdAndOutbidsHovering) {
-  const SearchSettings paper = abt::sar::default_scenario().settings;
+  const abt::sar::Scenario trial = abt::sar::default_scenario();
+  const SearchSettings& paper = trial.settings;
   const SearchSettings rgb =
-      preset_settings(paper, DetectorProfile::builtin("rgb"), PlannerPreset::revised);
+      preset_settings(trial, DetectorProfile::builtin("rgb"), PlannerPreset::revised);
   const SearchSettings thermal =
-      preset_settings(paper, DetectorProfile::builtin("thermal"), PlannerPreset::revised);
+      preset_settings(trial, DetectorProfile::builtin("thermal"), PlannerPreset::revised);
   EXPECT_EQ(rgb.threshold, 0.6);
   EXPECT_EQ(thermal.threshold, 0.5);
   // Hovering low over a detected victim earns at most 2 r_dtc = 50 a step,
   // 50 / (1 - 0.95) = 1000 for ever: r_conf is raised to that.
   EXPECT_NEAR(rgb.reward.confirmation, 1000.0, 1e-9);
+  // The sweep flies the survey's 2 m/s for a 4 s step.
+  EXPECT_DOUBLE_EQ(rgb.sweep_step, 8.0);
   // Nothing else moves.
   SearchSettings same = rgb;
   same.threshold = paper.threshold;
   same.reward.confirmation = paper.reward.confirmation;
+  same.sweep_step = paper.sweep_step;
   EXPECT_EQ(same.z_min, paper.z_min);
   EXPECT_EQ(same.discount, paper.discount);
   EXPECT_EQ(same.reward.detection, paper.reward.detection);
@@ -49,13 +54,13 @@ TEST(PlannerPreset, RevisedTakesTheDetectorsThresholdAndOutbidsHovering) {
 }
 
 TEST(PlannerPreset, RevisedBoundIsTheHorizonsWithoutDiscountAndKeepsALargerBonus) {
-  SearchSettings undiscounted = abt::sar::default_scenario().settings;
-  undiscounted.discount = 1.0;  // 600 s in 4 s steps: 150 steps of at most 50
+  abt::sar::Scenario undiscounted = abt::sar::default_scenario();
+  undiscounted.settings.discount = 1.0;  // 600 s in 4 s steps: 150 steps of at most 50
   EXPECT_NEAR(preset_settings(undiscounted, DetectorProfile::builtin("rgb"), PlannerPreset::revised)
                   .reward.confirmation,
               7500.0, 1e-9);
-  SearchSettings generous = abt::sar::default_scenario().settings;
-  generous.reward.confirmation = 5000.0;
+  abt::sar::Scenario generous = abt::sar::default_scenario();
+  generous.settings.reward.confirmation = 5000.0;
   EXPECT_EQ(preset_settings(generous, DetectorProfile::builtin("rgb"), PlannerPreset::revised)
                 .reward.confirmation,
             5000.0);
@@ -65,13 +70,12 @@ TEST(PlannerPreset, RevisedRefusesAThresholdAtOrBelowZetaMin) {
   DetectorProfile weak = DetectorProfile::builtin("rgb");
   weak.confirmation_threshold = 0.1;
   EXPECT_EQ(error_of([&] {
-              (void)preset_settings(abt::sar::default_scenario().settings, weak,
-                                    PlannerPreset::revised);
+              (void)preset_settings(abt::sar::default_scenario(), weak, PlannerPreset::revised);
             }),
             "detector rgb-mobilenet-ssd: confirmation_threshold (0.1) must be above the "
             "planner's zeta_min (0.1), the least share of frames that is a detection at all");
   // The paper's preset does not read it.
-  EXPECT_EQ(preset_settings(abt::sar::default_scenario().settings, weak, PlannerPreset::paper)
+  EXPECT_EQ(preset_settings(abt::sar::default_scenario(), weak, PlannerPreset::paper)
                 .threshold,
             0.85);
 }

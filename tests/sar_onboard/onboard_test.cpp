@@ -336,8 +336,8 @@ class SlowPlanner final : public SearchPlanner {
         slow_steps_(slow_steps) {}
   void start(const abt::sar::VictimPrior& prior, const Eigen::Vector3d& uav,
              std::shared_ptr<const abt::sar::FootprintMap> seen, std::size_t max_steps,
-             std::stop_token stop) override {
-    inner_.start(prior, uav, std::move(seen), max_steps, std::move(stop));
+             std::span<const Eigen::Vector2d> sweep, std::stop_token stop) override {
+    inner_.start(prior, uav, std::move(seen), max_steps, sweep, std::move(stop));
   }
   abt::sar::Move best_action() const override { return inner_.best_action(); }
   StepResult step(abt::sar::Move action, const abt::sar::SearchObservation& o,
@@ -382,8 +382,8 @@ class FailingPlanner final : public SearchPlanner {
   FailingPlanner() : inner_(trial(), quick(FlightMode::offboard).flight.planner, 9) {}
   void start(const abt::sar::VictimPrior& prior, const Eigen::Vector3d& uav,
              std::shared_ptr<const abt::sar::FootprintMap> seen, std::size_t max_steps,
-             std::stop_token stop) override {
-    inner_.start(prior, uav, std::move(seen), max_steps, std::move(stop));
+             std::span<const Eigen::Vector2d> sweep, std::stop_token stop) override {
+    inner_.start(prior, uav, std::move(seen), max_steps, sweep, std::move(stop));
   }
   abt::sar::Move best_action() const override { return inner_.best_action(); }
   StepResult step(abt::sar::Move, const abt::sar::SearchObservation&,

@@ -90,6 +90,8 @@ void SearchSettings::validate(std::string_view where) const {
   require(finite(confidence_bucket) && confidence_bucket > 0.0 && confidence_bucket <= 1.0, where,
           "confidence_bucket",
           "must be in (0, 1], got " + detail::format_number(confidence_bucket));
+  require(finite(sweep_step) && sweep_step >= 0.0, where, "sweep_step",
+          "must be >= 0, got " + detail::format_number(sweep_step));
   confidence_model().validate(where);
   reward.validate(std::string(where) + ".reward");
 }
@@ -138,6 +140,27 @@ VictimSearchModel::VictimSearchModel(SearchProblem problem) : problem_(std::move
   if (problem_.start_steps < 0) {
     detail::raise<InvalidArgument>("start_steps: must be >= 0, got " +
                                    std::to_string(problem_.start_steps));
+  }
+  if (!problem_.sweep.empty()) {
+    const std::vector<Eigen::Vector2d>& path = problem_.sweep;
+    if (path.size() < 2) {
+      detail::raise<InvalidArgument>("sweep: a survey path needs at least 2 points, got " +
+                                     std::to_string(path.size()));
+    }
+    if (!(set.sweep_step > 0.0)) {
+      detail::raise<InvalidArgument>(
+          "settings.sweep_step: must be positive with a survey path, got " +
+          detail::format_number(set.sweep_step));
+    }
+    sweep_length_.push_back(0.0);
+    for (std::size_t i = 0; i < path.size(); ++i) {
+      if (!path[i].allFinite() || !inside_area(path[i])) {
+        detail::raise<InvalidArgument>("sweep[" + std::to_string(i) + "]: " +
+                                       detail::format_point(path[i]) +
+                                       " is not a point of the survey area");
+      }
+      if (i > 0) sweep_length_.push_back(sweep_length_.back() + (path[i] - path[i - 1]).norm());
+    }
   }
   if (!problem_.seen) problem_.seen = std::make_shared<const FootprintMap>(problem_.area, 0.5);
   explored_ = problem_.seen->seen_cells() == problem_.seen->area_cells();
@@ -193,6 +216,7 @@ Eigen::Vector3d VictimSearchModel::displacement(Move a, double z) const {
     case Move::down:
       return {0.0, 0.0, -set.climb_step};
     case Move::hover:
+    case Move::sweep:  // its setpoint depends on the path flown: sweep_setpoint()
       return Eigen::Vector3d::Zero();
     case Move::forward:
       step_body.y() = unit_span_.y() * keep;
@@ -214,6 +238,7 @@ Eigen::Vector3d VictimSearchModel::displacement(Move a, double z) const {
 
 Eigen::Vector3d VictimSearchModel::setpoint(const Eigen::Vector3d& uav, Move a) const {
   const SearchSettings& set = problem_.settings;
+  if (a == Move::sweep) return Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
   Eigen::Vector3d target = uav + displacement(a, uav.z());
   if (a == Move::up || a == Move::down) {
     // A climb that would cross a limit stops at it; at the limit it is refused.
@@ -229,10 +254,89 @@ Eigen::Vector3d VictimSearchModel::setpoint(const Eigen::Vector3d& uav, Move a) 
   return target;
 }
 
-bool VictimSearchModel::obstacle_ahead(const Eigen::Vector3d& uav, Move a) const {
+bool VictimSearchModel::obstacle_ahead(const Eigen::Vector3d& uav, Move a,
+                                       double sweep_at) const {
   if (problem_.occupancy.empty()) return false;
-  return problem_.occupancy.path_blocked(uav, uav + displacement(a, uav.z()),
-                                         problem_.settings.uav_radius);
+  const Eigen::Vector3d to = a == Move::sweep && !sweep_length_.empty()
+                                 ? sweep_setpoint(sweep_at)
+                                 : uav + displacement(a, uav.z());
+  return problem_.occupancy.path_blocked(uav, to, problem_.settings.uav_radius);
+}
+
+Eigen::Vector3d VictimSearchModel::sweep_point(double at) const {
+  const std::vector<Eigen::Vector2d>& path = problem_.sweep;
+  const double z = problem_.settings.z_max;
+  if (at <= 0.0) return {path.front().x(), path.front().y(), z};
+  const auto next = std::upper_bound(sweep_length_.begin(), sweep_length_.end(), at);
+  if (next == sweep_length_.end()) return {path.back().x(), path.back().y(), z};
+  const auto i = static_cast<std::size_t>(next - sweep_length_.begin());
+  const double leg = sweep_length_[i] - sweep_length_[i - 1];
+  const double f = leg > 0.0 ? (at - sweep_length_[i - 1]) / leg : 1.0;
+  const Eigen::Vector2d p = path[i - 1] + f * (path[i] - path[i - 1]);
+  return {p.x(), p.y(), z};
+}
+
+Eigen::Vector3d VictimSearchModel::sweep_setpoint(double sweep_at) const {
+  if (sweep_length_.empty()) {
+    detail::raise<LogicError>("VictimSearchModel::sweep_setpoint: the problem has no survey path");
+  }
+  return sweep_point(std::min(sweep_at + problem_.settings.sweep_step, sweep_length_.back()));
+}
+
+bool VictimSearchModel::sees(const Eigen::Vector3d& from, const Eigen::Vector3d& to, Move a,
+                             const Eigen::Vector2d& victim) const {
+  if (footprint_at(to).contains(victim)) return true;
+  if (a != Move::sweep) return false;
+  // The footprints along the way, a quarter of the shorter side apart at the
+  // lower end's altitude, so that no strip between two of them is unseen.
+  const double low = std::min(from.z(), to.z());
+  const double spacing = 0.25 * low * std::min(unit_span_.x(), unit_span_.y());
+  const double length = (to - from).head<2>().norm();
+  const int samples = spacing > 0.0 ? static_cast<int>(std::ceil(length / spacing)) : 0;
+  for (int i = 0; i < samples; ++i) {
+    const double f = static_cast<double>(i) / static_cast<double>(samples);
+    if (footprint_at(from + f * (to - from)).contains(victim)) return true;
+  }
+  return false;
+}
+
+double VictimSearchModel::sweep_reaches(const Eigen::Vector2d& victim, double from) const {
+  // The footprint at z_max over a path point p holds v when v - p lies in the
+  // footprint about the UAV: a convex quadrilateral, so along a straight leg
+  // the points that see v are one interval, clipped edge by edge.
+  const std::vector<Eigen::Vector2d>& path = problem_.sweep;
+  const double z = problem_.settings.z_max;
+  std::array<Eigen::Vector2d, 4> shape;
+  for (std::size_t k = 0; k < shape.size(); ++k) shape[k] = z * unit_footprint_.corners[k];
+  // The winding of the corners, so that "inside" is the same side of each edge.
+  const Eigen::Vector2d e0 = shape[1] - shape[0];
+  const Eigen::Vector2d e1 = shape[2] - shape[1];
+  const double winding = e0.x() * e1.y() - e0.y() * e1.x() >= 0.0 ? 1.0 : -1.0;
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    if (sweep_length_[i] < from) continue;
+    const Eigen::Vector2d a = path[i - 1];
+    const Eigen::Vector2d d = path[i] - path[i - 1];
+    const double leg = sweep_length_[i] - sweep_length_[i - 1];
+    double t_low = std::max(0.0, leg > 0.0 ? (from - sweep_length_[i - 1]) / leg : 0.0);
+    double t_high = 1.0;
+    // Inside edge k: cross(c_{k+1} - c_k, (v - a - t d) - c_k) * winding >= 0,
+    // linear in t: alpha - t beta >= 0.
+    for (std::size_t k = 0; k < shape.size() && t_low <= t_high; ++k) {
+      const Eigen::Vector2d edge = shape[(k + 1) % shape.size()] - shape[k];
+      const Eigen::Vector2d rel = victim - a - shape[k];
+      const double alpha = winding * (edge.x() * rel.y() - edge.y() * rel.x());
+      const double beta = winding * (edge.x() * d.y() - edge.y() * d.x());
+      if (std::abs(beta) < 1e-12) {
+        if (alpha < 0.0) t_high = -1.0;
+      } else if (beta > 0.0) {
+        t_high = std::min(t_high, alpha / beta);
+      } else {
+        t_low = std::max(t_low, alpha / beta);
+      }
+    }
+    if (t_low <= t_high) return sweep_length_[i - 1] + t_low * leg;
+  }
+  return -1.0;
 }
 
 double VictimSearchModel::modelled_confidence(const State& s) const {
@@ -303,7 +407,7 @@ VictimSearchModel::Observation VictimSearchModel::observe(const State& next, Mov
     o.victim_y = next.victim_y + set.victim_position_noise * standard_normal(rng);
     o.confidence = next.confidence;
   }
-  o.obstacle_ahead = next.crashed || obstacle_ahead({next.x, next.y, next.z}, a);
+  o.obstacle_ahead = next.crashed || obstacle_ahead({next.x, next.y, next.z}, a, next.sweep_at);
   return o;
 }
 
@@ -312,9 +416,16 @@ VictimSearchModel::State VictimSearchModel::next_state(const State& s, Move a, R
   State next = s;
   next.steps = s.steps + 1;
   const Eigen::Vector3d here{s.x, s.y, s.z};
-  Eigen::Vector3d target = setpoint(here, a);
-  next.out_of_region = !target.allFinite();
-  if (next.out_of_region) target = here;  // the geofence holds the UAV
+  Eigen::Vector3d target;
+  if (a == Move::sweep && !sweep_length_.empty()) {
+    target = sweep_setpoint(s.sweep_at);
+    next.sweep_at = std::min(s.sweep_at + set.sweep_step, sweep_length_.back());
+    next.out_of_region = false;
+  } else {
+    target = setpoint(here, a);
+    next.out_of_region = !target.allFinite();
+    if (next.out_of_region) target = here;  // the geofence holds the UAV
+  }
   if (set.position_noise > 0.0) {
     target.x() += set.position_noise * standard_normal(rng);
     target.y() += set.position_noise * standard_normal(rng);
@@ -326,7 +437,19 @@ VictimSearchModel::State VictimSearchModel::next_state(const State& s, Move a, R
   next.z = target.z();
   next.crashed =
       !problem_.occupancy.empty() && problem_.occupancy.path_blocked(here, target, set.uav_radius);
-  return with_detection(next);
+  return arrive(next, here, a);
+}
+
+VictimSearchModel::State VictimSearchModel::arrive(State s, const Eigen::Vector3d& from,
+                                                   Move a) const {
+  s = with_detection(s);
+  if (a == Move::sweep && !s.detected && s.victim_present && !s.crashed &&
+      sees(from, {s.x, s.y, s.z}, a, {s.victim_x, s.victim_y})) {
+    // Seen on the way and left behind: detected, at the confidence of here.
+    s.detected = true;
+    s.confidence = modelled_confidence(s);
+  }
+  return s;
 }
 
 double VictimSearchModel::reward(const State& /*s*/, Move a, const State& next) const {
@@ -443,11 +566,20 @@ Affected VictimSearchModel::obstacle_affects(const ObstacleFound& change, const 
   // noise, and nothing else, rules them out.
   const Eigen::Vector3d all = forward.cwiseAbs().cwiseMax(right.cwiseAbs()).cwiseMax(climb) +
                               Eigen::Vector3d::Constant(margin);
-  if (box_distance2(p - all, p + all, block.min, block.max) > r2) return Affected::none;
+  // A sweep flies from p to its setpoint, which may lie farther.
+  const bool sweep = !sweep_length_.empty();
+  const Eigen::Vector3d sweep_to = sweep ? sweep_setpoint(s.sweep_at) : p;
+  const Eigen::Vector3d widen_all = Eigen::Vector3d::Constant(margin);
+  const bool near_moves = box_distance2(p - all, p + all, block.min, block.max) <= r2;
+  const bool near_sweep =
+      sweep && box_distance2(p.cwiseMin(sweep_to) - widen_all, p.cwiseMax(sweep_to) + widen_all,
+                             block.min, block.max) <= r2;
+  if (!near_moves && !near_sweep) return Affected::none;
 
   // Every arrival here flies a path that ends within the radius: a crash.
   if (!s.crashed && box_distance2(p, p, block.min, block.max) <= r2) return Affected::deleted;
-  const std::array<Eigen::Vector3d, 6> moves = {forward, -forward, right, -right, climb, -climb};
+  const std::array<Eigen::Vector3d, 7> moves = {forward, -forward, right,        -right,
+                                                 climb,   -climb,   sweep_to - p};
   // Whether some move's segment, its bounding box widened by `widening`,
   // comes within r of the block.
   const auto reaches = [&](double widening) {
@@ -503,9 +635,15 @@ Affected VictimSearchModel::seen_affects(const GroundSeen& change, const State& 
   const double z_low = std::clamp(s.z - set.climb_step - margin, set.z_min, set.z_max);
   const double z_high = std::clamp(s.z + set.climb_step + margin, set.z_min, set.z_max);
   const Eigen::Vector2d here{s.x, s.y};
-  const Eigen::Vector2d next_low = here - reach + (z_low * unit_low_).cwiseMin(z_high * unit_low_);
-  const Eigen::Vector2d next_high =
-      here + reach + (z_low * unit_high_).cwiseMax(z_high * unit_high_);
+  Eigen::Vector2d next_low = here - reach + (z_low * unit_low_).cwiseMin(z_high * unit_low_);
+  Eigen::Vector2d next_high = here + reach + (z_low * unit_high_).cwiseMax(z_high * unit_high_);
+  if (!sweep_length_.empty()) {
+    // A sweep's footprint at its setpoint, at z_max.
+    const Eigen::Vector2d to = sweep_setpoint(s.sweep_at).head<2>();
+    const Eigen::Vector2d noise = Eigen::Vector2d::Constant(margin);
+    next_low = next_low.cwiseMin(to - noise + set.z_max * unit_low_);
+    next_high = next_high.cwiseMax(to + noise + set.z_max * unit_high_);
+  }
   const bool meets =
       next_low.x() <= changed_high.x() + cell && next_high.x() >= changed_low.x() - cell &&
       next_low.y() <= changed_high.y() + cell && next_high.y() >= changed_low.y() - cell;
@@ -627,7 +765,18 @@ double VictimSearchModel::heuristic_value(const State& s) const {
   const double half_l = 0.5 * extent_at_top_.length();
   const double nx = std::max(0.0, std::ceil((body_x - half_w) / (extent_at_top_.width() * keep)));
   const double ny = std::max(0.0, std::ceil((body_y - half_l) / (extent_at_top_.length() * keep)));
-  const double n = std::min(nx + ny, remaining);
+  double steps_to_see = nx + ny;
+  if (!sweep_length_.empty()) {
+    // With a survey path, the value of flying it on until the victim comes
+    // into view, where it lies ahead on the path: a policy the UAV can fly
+    // without knowing where the victim is, unlike the straight line above,
+    // whose mean over a spread belief draws the UAV to the belief's middle.
+    const double reached = sweep_reaches({s.victim_x, s.victim_y}, s.sweep_at);
+    if (reached >= 0.0) {
+      steps_to_see = std::max(1.0, std::ceil((reached - s.sweep_at) / set.sweep_step - 1e-9));
+    }
+  }
+  const double n = std::min(steps_to_see, remaining);
   double value = 0.0;
   double weight = 1.0;
   const double d0 = std::abs(dx) + std::abs(dy);
@@ -677,7 +826,7 @@ double VictimSearchModel::observation_likelihood(const State& next, Move a,
                                                  const Observation& o) const {
   const SearchSettings& set = problem_.settings;
   if (o.detected != next.detected) return 0.0;
-  const bool ahead = next.crashed || obstacle_ahead({next.x, next.y, next.z}, a);
+  const bool ahead = next.crashed || obstacle_ahead({next.x, next.y, next.z}, a, next.sweep_at);
   if (ahead != o.obstacle_ahead) return 0.0;
   // The key's cells blur an observation by up to a bucket; the spread is the
   // noise plus half a bucket so that a particle in the next cell still counts.
@@ -706,19 +855,22 @@ std::vector<VictimSearchModel::State> VictimSearchModel::generate_particles(
                                         : previous[uniform_index(rng, previous.size())];
     State s = base;
     s.steps = base.steps + 1;
-    s.out_of_region = !setpoint({base.x, base.y, base.z}, a).allFinite();
+    const Eigen::Vector3d from{base.x, base.y, base.z};
+    const bool sweep = a == Move::sweep && !sweep_length_.empty();
+    s.out_of_region = !sweep && !setpoint(from, a).allFinite();
+    if (sweep) s.sweep_at = std::min(base.sweep_at + set.sweep_step, sweep_length_.back());
     s.x = o.x + set.position_noise * standard_normal(rng);
     s.y = o.y + set.position_noise * standard_normal(rng);
     s.z = std::clamp(o.z + set.position_noise * standard_normal(rng), set.z_min, set.z_max);
     s.crashed = false;
-    const Footprint seen_now = footprint_at({s.x, s.y, s.z});
+    const Eigen::Vector3d to{s.x, s.y, s.z};
     bool placed = false;
     for (int t = 0; t < kTries && !placed; ++t) {
       if (o.detected) {
         s.victim_present = true;
         s.victim_x = o.victim_x + set.victim_position_noise * standard_normal(rng);
         s.victim_y = o.victim_y + set.victim_position_noise * standard_normal(rng);
-        placed = seen_now.contains({s.victim_x, s.victim_y});
+        placed = sees(from, to, a, {s.victim_x, s.victim_y});
       } else if (!base.victim_present) {
         s.victim_present = false;
         s.victim_x = 0.0;
@@ -728,7 +880,7 @@ std::vector<VictimSearchModel::State> VictimSearchModel::generate_particles(
         const Eigen::Vector2d v = sample_victim(rng);
         s.victim_x = v.x();
         s.victim_y = v.y();
-        placed = !seen_now.contains(v);
+        placed = !sees(from, to, a, v);
       }
     }
     if (!placed && !o.detected && problem_.prior.absent_probability > 0.0) {
@@ -739,7 +891,7 @@ std::vector<VictimSearchModel::State> VictimSearchModel::generate_particles(
       placed = true;
     }
     if (!placed) continue;
-    s = with_detection(s);
+    s = arrive(s, from, a);
     if (s.detected == o.detected) out.push_back(s);
   }
   return out;
@@ -769,7 +921,8 @@ std::size_t hash_all(const T&... values) {
 
 std::size_t std::hash<abt::sar::SearchState>::operator()(
     const abt::sar::SearchState& s) const noexcept {
-  return hash_all(s.x, s.y, s.z, s.victim_x, s.victim_y, s.confidence, s.steps, s.crashed,
+  return hash_all(s.x, s.y, s.z, s.victim_x, s.victim_y, s.confidence, s.steps, s.sweep_at,
+                  s.crashed,
                   s.out_of_region, s.detected, s.victim_present);
 }
 

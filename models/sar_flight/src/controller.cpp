@@ -52,6 +52,22 @@ Eigen::Vector3d along(const std::vector<Eigen::Vector3d>& path, double s) {
   return path.back();
 }
 
+/// What is left of the polyline `path` after its first `s` metres: the point
+/// at `s`, then the points beyond it.
+std::vector<Eigen::Vector2d> rest_of(const std::vector<Eigen::Vector2d>& path, double s) {
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    const double leg = (path[i] - path[i - 1]).norm();
+    if (s < leg) {
+      std::vector<Eigen::Vector2d> rest;
+      rest.push_back(path[i - 1] + (leg > 0.0 ? s / leg : 0.0) * (path[i] - path[i - 1]));
+      rest.insert(rest.end(), path.begin() + static_cast<long>(i), path.end());
+      return rest;
+    }
+    s -= leg;
+  }
+  return {};
+}
+
 }  // namespace
 
 // ---- ControllerSettings ---------------------------------------------------------
@@ -385,11 +401,16 @@ class FlightController::Loop {
     send(from);
     auto seen = std::make_shared<const FootprintMap>(*seen_);
     unplanned_.clear();
+    // The survey path left for the sweep action (offboard; none in an
+    // inspection): what earlier starts did not fly of it.
+    sweep_ = rest_of(sweep_, sweep_done_);
+    sweep_done_ = 0.0;
+    std::vector<Eigen::Vector2d> sweep = inspection ? std::vector<Eigen::Vector2d>{} : sweep_;
     const double boot_clock = clock_.now();
     const auto boot_start = WallClock::now();
     const bool booted = run_planner(
-        [this, prior, from, seen, max_steps](std::stop_token token) {
-          planner_.start(prior, from, seen, max_steps, std::move(token));
+        [this, prior, from, seen, max_steps, sweep = std::move(sweep)](std::stop_token token) {
+          planner_.start(prior, from, seen, max_steps, sweep, std::move(token));
         },
         boot_start + settings_.boot_deadline - wake_slack(settings_.boot_deadline));
     record_.run.boot_planning_ms =
@@ -420,9 +441,16 @@ class FlightController::Loop {
         break;
       }
       // The setpoint of the action from where the UAV is; the model's
-      // geofence gives NaN for a refused move, which is a hover.
+      // geofence gives NaN for a refused move, which is a hover. A sweep
+      // flies on along the survey path from where the sweeps left it.
+      const VictimSearchModel& model = planner_.model();
       const Eigen::Vector3d at = guard_.apply(*pose_now_).setpoint;
-      const Eigen::Vector3d target = planner_.model().setpoint(at, action);
+      const bool sweep = action == Move::sweep && model.sweep_length() > 0.0;
+      const Eigen::Vector3d target =
+          sweep ? model.sweep_setpoint(sweep_done_) : model.setpoint(at, action);
+      if (sweep) {
+        sweep_done_ = std::min(sweep_done_ + scenario_.settings.sweep_step, model.sweep_length());
+      }
       send(target.allFinite() ? target : at);
       StepRecord rec;
       rec.step = record_.run.steps.size();
@@ -450,8 +478,8 @@ class FlightController::Loop {
       }
       const auto observed = WallClock::now();
       const Eigen::Vector3d reported = *pose_now_;
-      rec.observation =
-          server_.observe(reported, planner_.model().obstacle_ahead(reported, action));
+      rec.observation = server_.observe(
+          reported, planner_.model().obstacle_ahead(reported, action, sweep_done_));
       rec.frames = server_.frames();
       const SearchObservation o = rec.observation;
       if (o.detected && o.confidence >= set.threshold) {
@@ -551,6 +579,12 @@ class FlightController::Loop {
   void offboard() {
     VictimPrior prior = scenario_.prior;
     prior.kind = VictimPrior::Kind::area;
+    if (scenario_.settings.sweep_step > 0.0) {
+      // The survey as the sweep action's path, inside the guard's margin.
+      for (const Eigen::Vector3d& waypoint : survey_path()) {
+        sweep_.push_back(guard_.apply(waypoint).setpoint.head<2>());
+      }
+    }
     const auto max_steps = static_cast<std::size_t>(
         std::ceil(scenario_.settings.max_time / scenario_.settings.time_step));
     if (plan(prior, max_steps, false)) {
@@ -576,10 +610,14 @@ class FlightController::Loop {
   /// along the waypoints at the survey speed (a carrot at most `lead` ahead
   /// of the UAV), as a position setpoint stream must for an autopilot that
   /// flies each setpoint at its top speed.
+  /// The survey's waypoints: the flight's own, or the scenario's lawnmower.
+  [[nodiscard]] std::vector<Eigen::Vector3d> survey_path() const {
+    return settings_.flight.survey_waypoints.empty() ? survey_lawnmower(scenario_)
+                                                     : settings_.flight.survey_waypoints;
+  }
+
   void survey(bool inspect) {
-    std::vector<Eigen::Vector3d> path = settings_.flight.survey_waypoints.empty()
-                                            ? survey_lawnmower(scenario_)
-                                            : settings_.flight.survey_waypoints;
+    std::vector<Eigen::Vector3d> path = survey_path();
     // The waypoints stay inside the polygon itself and the altitude limits
     // (a lawnmower's legs end on its edges; the margin is for setpoints).
     const SetpointGuard area(scenario_.area, scenario_.settings.z_min, scenario_.settings.z_max,
@@ -681,6 +719,10 @@ class FlightController::Loop {
   ObservationServer server_;
   std::shared_ptr<FootprintMap> seen_;
   std::vector<SearchChange> unplanned_;
+  /// Offboard: the survey path the sweep action flies, from the current
+  /// planner start, and how much of it the sweeps since then have flown (m).
+  std::vector<Eigen::Vector2d> sweep_;
+  double sweep_done_ = 0.0;
   ControllerRecord record_;
   std::future<void> busy_;
   std::optional<Eigen::Vector3d> pose_now_;

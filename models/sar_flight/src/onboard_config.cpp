@@ -140,7 +140,7 @@ OnboardConfig parse_onboard_config(std::string_view yaml, std::string_view sourc
     }
   }
   config.scenario.settings =
-      preset_settings(config.scenario.settings, mission.detector, config.preset);
+      preset_settings(config.scenario, mission.detector, config.preset);
   if (const std::optional<Field> f = root.get("seed")) {
     const double value = f->as_number();
     if (value < 0.0 || value != std::floor(value) || value > 9.007199254740992e15) {
@@ -169,7 +169,7 @@ OnboardConfig default_onboard_config() {
   OnboardConfig config;
   config.scenario = default_scenario();
   config.scenario.settings =
-      preset_settings(config.scenario.settings, config.settings.flight.detector, config.preset);
+      preset_settings(config.scenario, config.settings.flight.detector, config.preset);
   return config;
 }
 

@@ -49,12 +49,15 @@ AbtPlanner::~AbtPlanner() = default;
 
 void AbtPlanner::start(const VictimPrior& prior, const Eigen::Vector3d& uav,
                        std::shared_ptr<const FootprintMap> seen, std::size_t max_steps,
-                       std::stop_token stop) {
+                       std::span<const Eigen::Vector2d> sweep, std::stop_token stop) {
   const Scenario& scenario = state_->scenario;
   SearchProblem problem = make_problem(scenario);
   if (seen) problem.seen = std::move(seen);
   problem.prior = prior;
   problem.start = uav;
+  if (scenario.settings.sweep_step > 0.0 && sweep.size() >= 2) {
+    problem.sweep.assign(sweep.begin(), sweep.end());
+  }
   problem.settings.max_time = std::min(
       scenario.settings.max_time, static_cast<double>(max_steps) * scenario.settings.time_step);
   const PlannerBudget& budget = state_->budget;

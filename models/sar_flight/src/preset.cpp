@@ -21,8 +21,9 @@ PlannerPreset parse_planner_preset(std::string_view text, std::string_view where
                                  "' (known: revised, paper)");
 }
 
-SearchSettings preset_settings(const SearchSettings& settings, const DetectorProfile& detector,
+SearchSettings preset_settings(const Scenario& scenario, const DetectorProfile& detector,
                                PlannerPreset preset) {
+  const SearchSettings& settings = scenario.settings;
   SearchSettings out = settings;
   if (preset == PlannerPreset::paper) return out;
   if (!(detector.confirmation_threshold > settings.zeta_min)) {
@@ -40,6 +41,7 @@ SearchSettings preset_settings(const SearchSettings& settings, const DetectorPro
   const double steps = std::ceil(out.max_time / out.time_step);
   const double horizon = out.discount < 1.0 ? 1.0 / (1.0 - out.discount) : steps;
   k.confirmation = std::max(k.confirmation, 2.0 * std::abs(k.detection) * horizon);
+  out.sweep_step = scenario.survey.speed * out.time_step;
   return out;
 }
 

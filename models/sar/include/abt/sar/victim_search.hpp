@@ -54,16 +54,24 @@
 
 namespace abt::sar {
 
-/// The seven position commands of Sec. Actions. Forward is the UAV's body +y
-/// (north at yaw 0), right is body +x.
-enum class Move : std::uint8_t { forward, backward, left, right, up, down, hover };
+/// The seven position commands of Sec. Actions, and a macro-action of this
+/// project's. Forward is the UAV's body +y (north at yaw 0), right is body +x.
+/// `sweep` flies the next `sweep_step` metres of the problem's survey path at
+/// z_max (SearchProblem::sweep); a model has it only when it has a path.
+enum class Move : std::uint8_t { forward, backward, left, right, up, down, hover, sweep };
 
+/// The paper's seven actions.
 inline constexpr std::array<Move, 7> kMoves = {
     Move::forward, Move::backward, Move::left, Move::right, Move::up, Move::down, Move::hover};
 
+/// The seven and the sweep, for a model with a survey path.
+inline constexpr std::array<Move, 8> kMovesWithSweep = {
+    Move::forward, Move::backward, Move::left,  Move::right,
+    Move::up,      Move::down,     Move::hover, Move::sweep};
+
 [[nodiscard]] constexpr std::string_view to_string(Move move) {
-  constexpr std::array<std::string_view, 7> names = {"forward", "backward", "left", "right",
-                                                     "up",      "down",     "hover"};
+  constexpr std::array<std::string_view, 8> names = {"forward", "backward", "left",  "right",
+                                                     "up",      "down",     "hover", "sweep"};
   return names[static_cast<std::size_t>(move)];
 }
 
@@ -77,6 +85,7 @@ struct SearchState {
   double victim_y = 0.0;
   double confidence = 0.0;     ///< c_v: modelled confidence of the current detection, 0 without one
   std::int32_t steps = 0;      ///< planner steps since the mission started (t = steps * time_step)
+  double sweep_at = 0.0;       ///< metres of the survey path flown by sweep actions
   bool crashed = false;        ///< f_crash
   bool out_of_region = false;  ///< f_roi: the last move was refused by the geofence
   bool detected = false;       ///< f_dct: the victim is inside the footprint
@@ -132,6 +141,10 @@ struct SearchSettings {
   double position_bucket = 2.0;        ///< observation key: UAV position cell (m)
   double victim_bucket = 2.0;          ///< observation key: victim position cell (m)
   double confidence_bucket = 0.1;      ///< observation key: confidence bin
+  /// Metres of the survey path one sweep action flies (needed, > 0, when the
+  /// problem has a path; the revised preset: the survey speed times
+  /// time_step).
+  double sweep_step = 0.0;
   ConfidenceReading confidence_reading = ConfidenceReading::decreasing;
   double zeta_min = 0.10;  ///< minimum detection confidence
   RewardConstants reward;
@@ -170,6 +183,10 @@ struct SearchProblem {
   VictimPrior prior;
   Eigen::Vector3d start = Eigen::Vector3d::Zero();  ///< the UAV when planning starts
   std::int32_t start_steps = 0;                     ///< planner steps already flown
+  /// The survey path of the sweep action (local, m), flown at z_max from its
+  /// first point; empty: no sweep action (the paper's seven moves). At least
+  /// two points, each inside the survey polygon.
+  std::vector<Eigen::Vector2d> sweep;
 };
 
 /// A model change: an obstacle the UAV has found. Every voxel the box reaches
@@ -211,14 +228,20 @@ class VictimSearchModel {
   [[nodiscard]] double discount() const { return problem_.settings.discount; }
   [[nodiscard]] State sample_initial_state(Rng& rng) const;
   [[nodiscard]] bool is_terminal(const State& s) const;
-  [[nodiscard]] std::span<const Move> actions(const State&) const { return kMoves; }
+  /// kMoves, or kMovesWithSweep when the problem has a survey path.
+  [[nodiscard]] std::span<const Move> actions(const State&) const {
+    if (sweep_length_.empty()) return kMoves;
+    return kMovesWithSweep;
+  }
   /// {next_state, observe, reward}, draw for draw.
   [[nodiscard]] Step<State, Observation> step(const State& s, Move a, Rng& rng) const;
 
   // ---- the split dynamics (abt/change.hpp): step is their composition ----
-  /// The setpoint of `a` (held by the geofence), Gaussian position noise (three
-  /// draws when position_noise > 0), the crash test along the path flown, the
-  /// detection test at the new position.
+  /// The setpoint of `a` (held by the geofence; for a sweep, the survey
+  /// path's point sweep_step further on, at z_max), Gaussian position noise
+  /// (three draws when position_noise > 0), the crash test along the path
+  /// flown, the detection test at the new position (for a sweep, anywhere
+  /// along the way: the footprints the camera passed over).
   [[nodiscard]] State next_state(const State& s, Move a, Rng& rng) const;
   /// The position, the detection (two draws for the victim estimate when
   /// `next` has one) and the obstacle flag.
@@ -262,8 +285,10 @@ class VictimSearchModel {
   /// top altitude until it is under the camera, paying the action and
   /// distance costs, then the best of descending k climb steps and hovering
   /// there (collecting r_dtc) or descending until confirmation; with no
-  /// victim, the action cost until t_max. Obstacles and overlap are ignored.
-  /// See docs/SAR.md.
+  /// victim, the action cost until t_max. With a survey path, a victim that
+  /// lies ahead on it is reached by sweeping on instead (the steps until the
+  /// footprint at z_max over the path holds it). Obstacles and overlap are
+  /// ignored. See docs/SAR.md.
   [[nodiscard]] double heuristic_value(const State& s) const;
   [[nodiscard]] SearchObservationKey observation_key(const Observation& o) const;
   [[nodiscard]] RewardRange reward_range() const;
@@ -289,11 +314,23 @@ class VictimSearchModel {
   /// limit stops at the limit; a climb at the limit, or a horizontal move
   /// whose setpoint leaves the survey polygon, is refused by the geofence and
   /// gives NaN (the step then holds the UAV and flags it out of region).
+  /// A sweep's setpoint depends on how far the path has been flown: NaN here,
+  /// see sweep_setpoint().
   [[nodiscard]] Eigen::Vector3d setpoint(const Eigen::Vector3d& uav, Move a) const;
+  /// The setpoint of a sweep after `sweep_at` metres of the path: the point
+  /// sweep_step further along it (its end at most), at z_max. Throws
+  /// abt::LogicError for a model without a survey path.
+  [[nodiscard]] Eigen::Vector3d sweep_setpoint(double sweep_at) const;
+  /// The survey path's length (m); 0 without one.
+  [[nodiscard]] double sweep_length() const {
+    return sweep_length_.empty() ? 0.0 : sweep_length_.back();
+  }
   [[nodiscard]] Footprint footprint_at(const Eigen::Vector3d& uav) const;
   /// o_obs: whether flying `a` from `uav` (the move's full displacement,
-  /// geofence aside) would bring an obstacle within the UAV's radius.
-  [[nodiscard]] bool obstacle_ahead(const Eigen::Vector3d& uav, Move a) const;
+  /// geofence aside; a sweep's segment to sweep_setpoint(sweep_at)) would
+  /// bring an obstacle within the UAV's radius.
+  [[nodiscard]] bool obstacle_ahead(const Eigen::Vector3d& uav, Move a,
+                                    double sweep_at = 0.0) const;
   [[nodiscard]] bool inside_area(const Eigen::Vector2d& point) const;
   /// d_w: the Manhattan distance between the area's max and min corners.
   [[nodiscard]] double survey_span() const { return survey_span_; }
@@ -306,6 +343,19 @@ class VictimSearchModel {
  private:
   [[nodiscard]] Eigen::Vector2d sample_victim(Rng& rng) const;
   [[nodiscard]] State with_detection(State s) const;
+  /// with_detection for a state reached from `from` by `a`: a sweep also
+  /// detects a victim it passed over on the way.
+  [[nodiscard]] State arrive(State s, const Eigen::Vector3d& from, Move a) const;
+  /// Whether the camera sees `victim` on the way from `from` to `to` by `a`:
+  /// under the footprint at `to`, or for a sweep under any footprint along
+  /// the segment (sampled at a quarter of the footprint's shorter side).
+  [[nodiscard]] bool sees(const Eigen::Vector3d& from, const Eigen::Vector3d& to, Move a,
+                          const Eigen::Vector2d& victim) const;
+  /// The point of the survey path `at` metres along it (clamped), at z_max.
+  [[nodiscard]] Eigen::Vector3d sweep_point(double at) const;
+  /// The first arc length >= `from` at which the footprint at z_max over the
+  /// survey path holds `victim`, or a negative number if none does.
+  [[nodiscard]] double sweep_reaches(const Eigen::Vector2d& victim, double from) const;
   /// is_terminal without the seen map's part: a crash, confirmation, t_max.
   [[nodiscard]] bool ends(const State& s) const;
   void add_obstacle(const ObstacleFound& change);
@@ -329,6 +379,7 @@ class VictimSearchModel {
   Eigen::Vector2d area_max_;
   double survey_span_ = 1.0;
   bool explored_ = false;
+  std::vector<double> sweep_length_;  ///< arc length at each point of the survey path
 };
 
 }  // namespace abt::sar

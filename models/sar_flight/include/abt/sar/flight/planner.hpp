@@ -27,11 +27,13 @@ class SearchPlanner {
   virtual ~SearchPlanner() = default;
   /// Starts planning anew: the UAV at `uav` (inside the area and altitude
   /// limits), the victim as `prior` says, `seen` the ground seen so far, a
-  /// horizon of `max_steps` planner steps (and t_max); then the boot
+  /// horizon of `max_steps` planner steps (and t_max), and `sweep` the rest
+  /// of the survey path that the sweep action may fly (empty: none; used
+  /// when the scenario's planner.sweep_step is positive); then the boot
   /// planning, until its budget is spent or `stop`.
   virtual void start(const VictimPrior& prior, const Eigen::Vector3d& uav,
                      std::shared_ptr<const FootprintMap> seen, std::size_t max_steps,
-                     std::stop_token stop) = 0;
+                     std::span<const Eigen::Vector2d> sweep, std::stop_token stop) = 0;
   /// The action to fly next (hover when the planner has none).
   [[nodiscard]] virtual Move best_action() const = 0;
   struct StepResult {
@@ -70,7 +72,7 @@ class AbtPlanner final : public SearchPlanner {
 
   void start(const VictimPrior& prior, const Eigen::Vector3d& uav,
              std::shared_ptr<const FootprintMap> seen, std::size_t max_steps,
-             std::stop_token stop) override;
+             std::span<const Eigen::Vector2d> sweep, std::stop_token stop) override;
   [[nodiscard]] Move best_action() const override;
   StepResult step(Move action, const SearchObservation& o, std::span<const SearchChange> seen,
                   std::chrono::steady_clock::time_point deadline, std::stop_token stop) override;

@@ -6,7 +6,7 @@
 /// - `paper`: the planner's settings exactly as the scenario gives them (the
 ///   shipped field trial gives Sandino et al.'s Tab. initial_conds and
 ///   reward_vars), so that the paper's tables can be reproduced;
-/// - `revised` (the default): the same, with two changes:
+/// - `revised` (the default): the same, with three changes:
 ///   - the confirmation threshold zeta is the detector's own
 ///     (`DetectorProfile::confirmation_threshold`): the share of a step's
 ///     frames that its payload delivers over a victim in view in the
@@ -15,12 +15,19 @@
 ///     gamma), the most that hovering over a detected victim can ever earn
 ///     under Algorithm 1, so that confirming is never worth less than
 ///     hovering short of the threshold (with the paper's 50, hovering low is
-///     worth about ten times more).
+///     worth about ten times more);
+///   - in offboard mode the planner may also fly the survey on (the `sweep`
+///     action, `sweep_step` = the survey's speed times time_step metres of
+///     its lawnmower a step), and values a victim ahead on it by the steps
+///     the sweep takes to see it: the paper's seven moves alone, valued by a
+///     straight flight to each possible victim, draw the UAV to the middle
+///     of the belief and leave the area's edges unsearched.
 
 #include <cstdint>
 #include <string_view>
 
 #include "abt/sar/flight/detection.hpp"
+#include "abt/sar/flight/scenario.hpp"
 #include "abt/sar/victim_search.hpp"
 
 namespace abt::sar {
@@ -34,10 +41,11 @@ enum class PlannerPreset : std::uint8_t { paper, revised };
 [[nodiscard]] PlannerPreset parse_planner_preset(std::string_view text, std::string_view where);
 
 /// The planner's settings under `preset` for the payload of `detector`,
-/// from the scenario's `settings` (see above). Throws abt::InvalidArgument
+/// from the scenario's planner settings and survey speed (see above).
+/// Throws abt::InvalidArgument
 /// when the revised preset meets a detector whose confirmation threshold is
 /// not above the planner's zeta_min.
-[[nodiscard]] SearchSettings preset_settings(const SearchSettings& settings,
+[[nodiscard]] SearchSettings preset_settings(const Scenario& scenario,
                                              const DetectorProfile& detector, PlannerPreset preset);
 
 }  // namespace abt::sar
