@@ -55,7 +55,7 @@ TEST(SarSweep, OnlyAProblemWithAPathHasTheAction) {
   EXPECT_EQ(abt::sar::to_string(Move::sweep), "sweep");
   EXPECT_DOUBLE_EQ(with.sweep_length(), 121.0);
   EXPECT_EQ(without.sweep_length(), 0.0);
-  EXPECT_THROW((void)without.sweep_setpoint(0.0), abt::LogicError);
+  EXPECT_THROW((void)without.sweep_move({2.0, 2.0, 16.0}, 0.0), abt::LogicError);
   // Its setpoint depends on the path flown, which a position does not tell.
   EXPECT_FALSE(with.setpoint({2.0, 2.0, 16.0}, Move::sweep).allFinite());
 }
@@ -71,12 +71,14 @@ TEST(SarSweep, FliesThePathOnAtZMaxAndHoldsAtItsEnd) {
   EXPECT_FALSE(s.out_of_region);
   // Round the corner: 56 m flown, 8 more end 1 m down the third leg.
   s.sweep_at = 56.0;
+  s.y = 58.0;
   s = model.next_state(s, Move::sweep, rng);
   EXPECT_NEAR(s.x, 7.0, 1e-12);
   EXPECT_NEAR(s.y, 59.0, 1e-12);
   EXPECT_EQ(s.sweep_at, 64.0);
   // At the end it holds.
   s.sweep_at = 120.0;
+  s.y = 3.0;
   s = model.next_state(s, Move::sweep, rng);
   EXPECT_EQ(Vector3d(s.x, s.y, s.z), Vector3d(7.0, 2.0, 16.0));
   EXPECT_EQ(s.sweep_at, 121.0);
@@ -85,6 +87,26 @@ TEST(SarSweep, FliesThePathOnAtZMaxAndHoldsAtItsEnd) {
   EXPECT_EQ(held.sweep_at, 121.0);
   // Other moves keep the progress.
   EXPECT_EQ(model.next_state(s, Move::down, rng).sweep_at, 121.0);
+}
+
+TEST(SarSweep, AfterADetourItFliesBackBeforeFlyingOn) {
+  const VictimSearchModel model(swept_problem());
+  abt::Rng rng(5);
+  // 10 m east of the path's point at 20 m (2, 22): 8 m back towards it.
+  SearchState s = uav_at(12.0, 22.0, 8.0, 20.0, {20.0, 50.0});
+  s = model.next_state(s, Move::sweep, rng);
+  EXPECT_NEAR(s.x, 4.0, 1e-12);
+  EXPECT_NEAR(s.y, 22.0, 1e-12);
+  EXPECT_EQ(s.z, 16.0);
+  EXPECT_EQ(s.sweep_at, 20.0);
+  // Within half a step of it now: on along the path.
+  s = model.next_state(s, Move::sweep, rng);
+  EXPECT_EQ(Vector3d(s.x, s.y, s.z), Vector3d(2.0, 30.0, 16.0));
+  EXPECT_EQ(s.sweep_at, 28.0);
+  // The heuristic counts the way back: a victim ahead is worth less from the detour.
+  const Vector2d ahead{2.0, 45.0};
+  EXPECT_GT(model.heuristic_value(uav_at(2.0, 22.0, 16.0, 20.0, ahead)),
+            model.heuristic_value(uav_at(18.0, 22.0, 16.0, 20.0, ahead)));
 }
 
 TEST(SarSweep, AVictimPassedOnTheWayIsDetected) {
@@ -148,9 +170,10 @@ TEST(SarSweep, HeuristicValuesTheOrderOfThePathNotTheStraightLine) {
   const SearchState far_early = uav_at(2.0, 2.0, 16.0, 0.0, {2.0, 40.0});
   EXPECT_GT(plain.heuristic_value(near_late), plain.heuristic_value(far_early));
   EXPECT_GT(swept.heuristic_value(far_early), swept.heuristic_value(near_late));
-  // Once the path is past a victim, the straight line values it again.
-  const SearchState behind = uav_at(2.0, 50.0, 16.0, 48.0, {2.0, 20.0});
-  EXPECT_EQ(swept.heuristic_value(behind), plain.heuristic_value(behind));
+  // Once the path is past a victim (missed there), the straight line values
+  // it again: the nearer, the more.
+  EXPECT_GT(swept.heuristic_value(uav_at(2.0, 50.0, 16.0, 48.0, {2.0, 40.0})),
+            swept.heuristic_value(uav_at(2.0, 50.0, 16.0, 48.0, {2.0, 20.0})));
 }
 
 TEST(SarSweep, ChangesAsFarAsASweepFliesAreFlagged) {

@@ -216,7 +216,7 @@ Eigen::Vector3d VictimSearchModel::displacement(Move a, double z) const {
     case Move::down:
       return {0.0, 0.0, -set.climb_step};
     case Move::hover:
-    case Move::sweep:  // its setpoint depends on the path flown: sweep_setpoint()
+    case Move::sweep:  // its setpoint depends on the path flown: sweep_move()
       return Eigen::Vector3d::Zero();
     case Move::forward:
       step_body.y() = unit_span_.y() * keep;
@@ -258,7 +258,7 @@ bool VictimSearchModel::obstacle_ahead(const Eigen::Vector3d& uav, Move a,
                                        double sweep_at) const {
   if (problem_.occupancy.empty()) return false;
   const Eigen::Vector3d to = a == Move::sweep && !sweep_length_.empty()
-                                 ? sweep_setpoint(sweep_at)
+                                 ? sweep_move(uav, sweep_at).setpoint
                                  : uav + displacement(a, uav.z());
   return problem_.occupancy.path_blocked(uav, to, problem_.settings.uav_radius);
 }
@@ -276,11 +276,21 @@ Eigen::Vector3d VictimSearchModel::sweep_point(double at) const {
   return {p.x(), p.y(), z};
 }
 
-Eigen::Vector3d VictimSearchModel::sweep_setpoint(double sweep_at) const {
+VictimSearchModel::SweepMove VictimSearchModel::sweep_move(const Eigen::Vector3d& uav,
+                                                           double sweep_at) const {
   if (sweep_length_.empty()) {
-    detail::raise<LogicError>("VictimSearchModel::sweep_setpoint: the problem has no survey path");
+    detail::raise<LogicError>("VictimSearchModel::sweep_move: the problem has no survey path");
   }
-  return sweep_point(std::min(sweep_at + problem_.settings.sweep_step, sweep_length_.back()));
+  const double step = problem_.settings.sweep_step;
+  const Eigen::Vector3d on_path = sweep_point(sweep_at);
+  const Eigen::Vector2d back = on_path.head<2>() - uav.head<2>();
+  const double away = back.norm();
+  if (away <= 0.5 * step) {
+    const double to = std::min(sweep_at + step, sweep_length_.back());
+    return {sweep_point(to), to};
+  }
+  const Eigen::Vector2d p = uav.head<2>() + (std::min(step, away) / away) * back;
+  return {{p.x(), p.y(), on_path.z()}, sweep_at};
 }
 
 bool VictimSearchModel::sees(const Eigen::Vector3d& from, const Eigen::Vector3d& to, Move a,
@@ -418,8 +428,9 @@ VictimSearchModel::State VictimSearchModel::next_state(const State& s, Move a, R
   const Eigen::Vector3d here{s.x, s.y, s.z};
   Eigen::Vector3d target;
   if (a == Move::sweep && !sweep_length_.empty()) {
-    target = sweep_setpoint(s.sweep_at);
-    next.sweep_at = std::min(s.sweep_at + set.sweep_step, sweep_length_.back());
+    const SweepMove move = sweep_move(here, s.sweep_at);
+    target = move.setpoint;
+    next.sweep_at = move.sweep_at;
     next.out_of_region = false;
   } else {
     target = setpoint(here, a);
@@ -467,8 +478,10 @@ double VictimSearchModel::reward(const State& /*s*/, Move a, const State& next) 
   in.survey_span = survey_span_;
   if (!next.crashed && !next.out_of_region && !next.detected) {
     // Only the exploration branch reads these. Without a victim there is no
-    // distance to pay for.
-    in.victim_distance = next.victim_present
+    // distance to pay for; with a survey path neither: averaged over a
+    // belief spread across the area, line 14 draws the UAV off the path to
+    // the belief's middle, and the heuristic values the search instead.
+    in.victim_distance = next.victim_present && sweep_length_.empty()
                              ? std::abs(next.x - next.victim_x) + std::abs(next.y - next.victim_y)
                              : 0.0;
     in.overlap = problem_.seen->overlap(footprint_at({next.x, next.y, next.z}));
@@ -568,7 +581,7 @@ Affected VictimSearchModel::obstacle_affects(const ObstacleFound& change, const 
                               Eigen::Vector3d::Constant(margin);
   // A sweep flies from p to its setpoint, which may lie farther.
   const bool sweep = !sweep_length_.empty();
-  const Eigen::Vector3d sweep_to = sweep ? sweep_setpoint(s.sweep_at) : p;
+  const Eigen::Vector3d sweep_to = sweep ? sweep_move(p, s.sweep_at).setpoint : p;
   const Eigen::Vector3d widen_all = Eigen::Vector3d::Constant(margin);
   const bool near_moves = box_distance2(p - all, p + all, block.min, block.max) <= r2;
   const bool near_sweep =
@@ -639,7 +652,7 @@ Affected VictimSearchModel::seen_affects(const GroundSeen& change, const State& 
   Eigen::Vector2d next_high = here + reach + (z_low * unit_high_).cwiseMax(z_high * unit_high_);
   if (!sweep_length_.empty()) {
     // A sweep's footprint at its setpoint, at z_max.
-    const Eigen::Vector2d to = sweep_setpoint(s.sweep_at).head<2>();
+    const Eigen::Vector2d to = sweep_move({s.x, s.y, s.z}, s.sweep_at).setpoint.head<2>();
     const Eigen::Vector2d noise = Eigen::Vector2d::Constant(margin);
     next_low = next_low.cwiseMin(to - noise + set.z_max * unit_low_);
     next_high = next_high.cwiseMax(to + noise + set.z_max * unit_high_);
@@ -771,18 +784,24 @@ double VictimSearchModel::heuristic_value(const State& s) const {
     // into view, where it lies ahead on the path: a policy the UAV can fly
     // without knowing where the victim is, unlike the straight line above,
     // whose mean over a spread belief draws the UAV to the belief's middle.
+    // A UAV off the path (after a detour) flies back to it first.
     const double reached = sweep_reaches({s.victim_x, s.victim_y}, s.sweep_at);
     if (reached >= 0.0) {
-      steps_to_see = std::max(1.0, std::ceil((reached - s.sweep_at) / set.sweep_step - 1e-9));
+      const double away = (sweep_point(s.sweep_at).head<2>() - Eigen::Vector2d(s.x, s.y)).norm();
+      const double back = away <= 0.5 * set.sweep_step ? 0.0 : std::ceil(away / set.sweep_step);
+      steps_to_see =
+          back + std::max(1.0, std::ceil((reached - s.sweep_at) / set.sweep_step - 1e-9));
     }
   }
   const double n = std::min(steps_to_see, remaining);
   double value = 0.0;
   double weight = 1.0;
   const double d0 = std::abs(dx) + std::abs(dy);
+  // Line 14's distance cost on the way (not paid with a survey path).
+  const double pull = sweep_length_.empty() ? k.detection : 0.0;
   for (double i = 0; i < n; ++i) {
     const double d = d0 * (1.0 - (i + 1.0) / std::max(n, 1.0));
-    value += weight * (k.action - k.detection * (1.0 - std::pow(0.5, 4.0 * d / survey_span_)));
+    value += weight * (k.action - pull * (1.0 - std::pow(0.5, 4.0 * d / survey_span_)));
     weight *= gamma;
   }
   if (n >= remaining) return value;
@@ -858,7 +877,7 @@ std::vector<VictimSearchModel::State> VictimSearchModel::generate_particles(
     const Eigen::Vector3d from{base.x, base.y, base.z};
     const bool sweep = a == Move::sweep && !sweep_length_.empty();
     s.out_of_region = !sweep && !setpoint(from, a).allFinite();
-    if (sweep) s.sweep_at = std::min(base.sweep_at + set.sweep_step, sweep_length_.back());
+    if (sweep) s.sweep_at = sweep_move(from, base.sweep_at).sweep_at;
     s.x = o.x + set.position_noise * standard_normal(rng);
     s.y = o.y + set.position_noise * standard_normal(rng);
     s.z = std::clamp(o.z + set.position_noise * standard_normal(rng), set.z_min, set.z_max);

@@ -445,11 +445,13 @@ class FlightController::Loop {
       // flies on along the survey path from where the sweeps left it.
       const VictimSearchModel& model = planner_.model();
       const Eigen::Vector3d at = guard_.apply(*pose_now_).setpoint;
-      const bool sweep = action == Move::sweep && model.sweep_length() > 0.0;
-      const Eigen::Vector3d target =
-          sweep ? model.sweep_setpoint(sweep_done_) : model.setpoint(at, action);
-      if (sweep) {
-        sweep_done_ = std::min(sweep_done_ + scenario_.settings.sweep_step, model.sweep_length());
+      Eigen::Vector3d target;
+      if (action == Move::sweep && model.sweep_length() > 0.0) {
+        const VictimSearchModel::SweepMove move = model.sweep_move(at, sweep_done_);
+        target = move.setpoint;
+        sweep_done_ = move.sweep_at;
+      } else {
+        target = model.setpoint(at, action);
       }
       send(target.allFinite() ? target : at);
       StepRecord rec;

@@ -25,6 +25,11 @@
 ///   camera has seen before planning); the mission layer keeps that map;
 /// - the obstacle flag says whether repeating the action would hit an
 ///   obstacle: the obstacle "ahead" in the direction of travel;
+/// - with a survey path (SearchProblem::sweep, this project's addition), the
+///   `sweep` action flies it on, the heuristic values a victim ahead on it by
+///   the sweeps it takes to see it, and Algorithm 1's distance cost (line
+///   14) is not paid: averaged over a belief spread across the area it draws
+///   the UAV off the path to the belief's middle;
 /// - the model changes (abt/change.hpp) as the mission learns: an obstacle
 ///   found (`ObstacleFound`), ground the camera has seen (`GroundSeen`); see
 ///   docs/SAR.md, "Model changes", for what each flags and why.
@@ -298,7 +303,7 @@ class VictimSearchModel {
                                               const Observation& o) const;
   /// States that agree with `o`: the UAV at the reported position, and the
   /// victim at the reported estimate (a detection) or drawn from the prior
-  /// outside the footprint (no detection), or absent.
+  /// outside what the camera saw on the way (no detection), or absent.
   [[nodiscard]] std::vector<State> generate_particles(std::span<const State> previous, Move a,
                                                       const Observation& o, std::size_t count,
                                                       Rng& rng) const;
@@ -315,19 +320,25 @@ class VictimSearchModel {
   /// whose setpoint leaves the survey polygon, is refused by the geofence and
   /// gives NaN (the step then holds the UAV and flags it out of region).
   /// A sweep's setpoint depends on how far the path has been flown: NaN here,
-  /// see sweep_setpoint().
+  /// see sweep_move().
   [[nodiscard]] Eigen::Vector3d setpoint(const Eigen::Vector3d& uav, Move a) const;
-  /// The setpoint of a sweep after `sweep_at` metres of the path: the point
-  /// sweep_step further along it (its end at most), at z_max. Throws
-  /// abt::LogicError for a model without a survey path.
-  [[nodiscard]] Eigen::Vector3d sweep_setpoint(double sweep_at) const;
+  /// Where a sweep goes from `uav` after `sweep_at` metres of the path.
+  struct SweepMove {
+    Eigen::Vector3d setpoint;  ///< at z_max
+    double sweep_at = 0.0;     ///< the path flown after it
+  };
+  /// A UAV within half a sweep_step of the path's point at `sweep_at` flies
+  /// on to the point sweep_step further along (its end at most); one farther
+  /// away (after a detour) flies back towards it, at most sweep_step, and
+  /// the path flown stays. Throws abt::LogicError without a survey path.
+  [[nodiscard]] SweepMove sweep_move(const Eigen::Vector3d& uav, double sweep_at) const;
   /// The survey path's length (m); 0 without one.
   [[nodiscard]] double sweep_length() const {
     return sweep_length_.empty() ? 0.0 : sweep_length_.back();
   }
   [[nodiscard]] Footprint footprint_at(const Eigen::Vector3d& uav) const;
   /// o_obs: whether flying `a` from `uav` (the move's full displacement,
-  /// geofence aside; a sweep's segment to sweep_setpoint(sweep_at)) would
+  /// geofence aside; a sweep's segment to sweep_move(uav, sweep_at)) would
   /// bring an obstacle within the UAV's radius.
   [[nodiscard]] bool obstacle_ahead(const Eigen::Vector3d& uav, Move a,
                                     double sweep_at = 0.0) const;
