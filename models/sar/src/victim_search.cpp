@@ -24,6 +24,10 @@ constexpr double kAltitudeSlack = 1e-9;
 /// noise of a step: a draw beyond it on an axis has probability 1.2e-15.
 constexpr double kNoiseReach = 8.0;
 
+/// A UAV this share of a sweep_step from the survey path's point is on the
+/// path: a sweep flies on from there, else it flies back first.
+constexpr double kOnPath = 0.5;
+
 /// Widening of the UAV's radius in the change tests (m), so that the
 /// occupancy map's rounding never decides against a flag.
 double contact_slack(double resolution) { return 1e-6 * (1.0 + resolution); }
@@ -285,7 +289,7 @@ VictimSearchModel::SweepMove VictimSearchModel::sweep_move(const Eigen::Vector3d
   const Eigen::Vector3d on_path = sweep_point(sweep_at);
   const Eigen::Vector2d back = on_path.head<2>() - uav.head<2>();
   const double away = back.norm();
-  if (away <= 0.5 * step) {
+  if (away <= kOnPath * step) {
     const double to = std::min(sweep_at + step, sweep_length_.back());
     return {sweep_point(to), to};
   }
@@ -788,7 +792,8 @@ double VictimSearchModel::heuristic_value(const State& s) const {
     const double reached = sweep_reaches({s.victim_x, s.victim_y}, s.sweep_at);
     if (reached >= 0.0) {
       const double away = (sweep_point(s.sweep_at).head<2>() - Eigen::Vector2d(s.x, s.y)).norm();
-      const double back = away <= 0.5 * set.sweep_step ? 0.0 : std::ceil(away / set.sweep_step);
+      const double back =
+          away <= kOnPath * set.sweep_step ? 0.0 : std::ceil(away / set.sweep_step);
       steps_to_see =
           back + std::max(1.0, std::ceil((reached - s.sweep_at) / set.sweep_step - 1e-9));
     }
@@ -941,8 +946,7 @@ std::size_t hash_all(const T&... values) {
 std::size_t std::hash<abt::sar::SearchState>::operator()(
     const abt::sar::SearchState& s) const noexcept {
   return hash_all(s.x, s.y, s.z, s.victim_x, s.victim_y, s.confidence, s.steps, s.sweep_at,
-                  s.crashed,
-                  s.out_of_region, s.detected, s.victim_present);
+                  s.crashed, s.out_of_region, s.detected, s.victim_present);
 }
 
 std::size_t std::hash<abt::sar::SearchObservation>::operator()(
