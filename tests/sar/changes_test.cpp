@@ -21,6 +21,7 @@
 #include "abt/sar/flight/scenario.hpp"
 #include "abt/sar/victim_search.hpp"
 #include "abt/solver.hpp"
+#include "sar/exact_trial.hpp"
 #include "sar/sar_test_support.hpp"
 
 namespace {
@@ -45,12 +46,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 SearchProblem trial_problem() { return abt::sar::make_problem(abt::sar::default_scenario()); }
 
 /// The trial without noise, so that steps are exact.
-SearchProblem exact_problem() {
-  SearchProblem p = trial_problem();
-  p.settings.position_noise = 0.0;
-  p.settings.victim_position_noise = 0.0;
-  return p;
-}
+SearchProblem exact_problem() { return abt::sar::test::exact_trial_problem(); }
 
 SearchChange obstacle(const Vector3d& min, const Vector3d& max, std::string name = {}) {
   return ObstacleFound{Box{std::move(name), min, max}};

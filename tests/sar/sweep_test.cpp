@@ -11,6 +11,7 @@
 #include "abt/random.hpp"
 #include "abt/sar/flight/scenario.hpp"
 #include "abt/sar/victim_search.hpp"
+#include "sar/exact_trial.hpp"
 
 namespace {
 
@@ -24,9 +25,7 @@ using Eigen::Vector3d;
 /// The paper's trial without noise, with a three-leg survey path: north up
 /// x = 2 (58 m), east to x = 7 (5 m), south down x = 7 (58 m); 8 m a sweep.
 SearchProblem swept_problem() {
-  SearchProblem p = abt::sar::make_problem(abt::sar::default_scenario());
-  p.settings.position_noise = 0.0;
-  p.settings.victim_position_noise = 0.0;
+  SearchProblem p = abt::sar::test::exact_trial_problem();
   p.settings.sweep_step = 8.0;
   p.sweep = {{2.0, 2.0}, {2.0, 60.0}, {7.0, 60.0}, {7.0, 2.0}};
   p.start = {2.0, 2.0, 16.0};

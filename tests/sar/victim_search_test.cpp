@@ -12,6 +12,7 @@
 #include "abt/errors.hpp"
 #include "abt/sar/flight/scenario.hpp"
 #include "abt/solver.hpp"
+#include "sar/exact_trial.hpp"
 
 namespace {
 
@@ -21,12 +22,7 @@ using abt::sar::SearchState;
 using abt::sar::VictimSearchModel;
 
 /// The paper's trial, with no position noise so that steps are exact.
-SearchProblem exact_problem() {
-  SearchProblem p = abt::sar::make_problem(abt::sar::default_scenario());
-  p.settings.position_noise = 0.0;
-  p.settings.victim_position_noise = 0.0;
-  return p;
-}
+SearchProblem exact_problem() { return abt::sar::test::exact_trial_problem(); }
 
 SearchState at(double x, double y, double z, double vx, double vy) {
   SearchState s;
