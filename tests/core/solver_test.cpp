@@ -195,6 +195,42 @@ TEST(Update, FallsBackToTheModelsParticleGeneration) {
   for (int s : solver.root_particles()) EXPECT_EQ(s, 1);
 }
 
+TEST(Update, WeightsOnlyAsManyParticlesAsTheirEffectiveSizeAndGeneratesTheRest) {
+  // Reading 20 off a dial at 0..9: no episode saw it, and of the 300 prior
+  // states drawn the weighting keeps the 9s alone (an 8 weighs e^-11.5 as
+  // much), about a tenth of them, an effective sample of that many. Those
+  // stay; the model generates the rest (20s), not 300 copies of the 9s.
+  SolverOptions options = seeded(15);
+  options.min_particles = 300;
+  Solver<abt::testing::Dial> solver(abt::testing::Dial{}, options);
+  solver.improve(Budget::episodes(400));
+  const auto result = solver.update(0, 20);
+  EXPECT_EQ(result.status, abt::UpdateStatus::unseen_observation);
+  ASSERT_EQ(result.particles, 300u);
+  const auto particles = solver.root_particles();
+  const auto nines = std::count(particles.begin(), particles.end(), 9);
+  EXPECT_EQ(nines + std::count(particles.begin(), particles.end(), 20), 300);
+  // Binomial(300, 0.1): 30 +- 5.2; allow three standard deviations.
+  EXPECT_GE(nines, 15);
+  EXPECT_LE(nines, 46);
+}
+
+TEST(Update, KeepsTheWeightedBeliefWhenItsWeightsAreEven) {
+  // A reading 1000 wide weighs every dial position nearly alike: the
+  // weighting supports all 300 particles, and none is generated.
+  SolverOptions options = seeded(16);
+  options.min_particles = 300;
+  Solver<abt::testing::Dial> solver(abt::testing::Dial{.spread = 1000.0}, options);
+  solver.improve(Budget::episodes(400));
+  const auto result = solver.update(0, 20);
+  EXPECT_EQ(result.status, abt::UpdateStatus::unseen_observation);
+  ASSERT_EQ(result.particles, 300u);
+  const auto particles = solver.root_particles();
+  EXPECT_EQ(std::count(particles.begin(), particles.end(), 20), 0);
+  EXPECT_GT(std::count(particles.begin(), particles.end(), 0), 0);
+  EXPECT_GT(std::count(particles.begin(), particles.end(), 9), 0);
+}
+
 TEST(Update, ReportsABeliefItCouldNotFillUp) {
   // One rejection attempt per missing particle, for an observation seen one
   // time in twenty: the child exists but stays below min_particles.

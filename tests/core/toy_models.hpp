@@ -87,6 +87,40 @@ struct GeneratingCoin : BiasedCoin {
   }
 };
 
+/// A dial at 0..9, drawn uniformly. Action 0 reads it: the observation is
+/// the state, and p(o | s) a Gaussian in o - s of width `spread`. Action 1
+/// ends the episode (state -1). generate_particles puts the dial at the
+/// observation, even outside 0..9, so the replenishment's stages can be told
+/// apart.
+struct Dial {
+  using State = int;
+  using Action = int;
+  using Observation = int;
+
+  double spread = 1.0;
+
+  double discount() const { return 0.95; }
+  State sample_initial_state(Rng& rng) const { return static_cast<int>(uniform_index(rng, 10)); }
+  bool is_terminal(const State& s) const { return s < 0; }
+  std::span<const Action> actions(const State&) const {
+    static constexpr std::array<Action, 2> kActions{0, 1};
+    return kActions;
+  }
+  Step<State, Observation> step(const State& s, const Action& a, Rng&) const {
+    if (a == 0) return {s, s, -1.0, false};
+    return {-1, -1, 0.0, true};
+  }
+  RewardRange reward_range() const { return {-1.0, 0.0}; }
+  double observation_likelihood(const State& s, const Action&, const Observation& o) const {
+    const double u = static_cast<double>(o - s) / spread;
+    return std::exp(-0.5 * u * u);
+  }
+  std::vector<State> generate_particles(std::span<const State>, const Action&,
+                                        const Observation& o, std::size_t count, Rng&) const {
+    return std::vector<State>(count, o);
+  }
+};
+
 /// A corridor whose every step observes a fair coin flip, unrelated to the
 /// state: each update keeps only the branch of the flip that was seen.
 struct FlipCorridor : Corridor {

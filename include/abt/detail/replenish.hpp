@@ -65,21 +65,28 @@ std::size_t replenish_by_rejection(Search<Model>& s,
   return added;
 }
 
-/// Stage 2: `wanted` particles by likelihood weighting: `wanted` prior states
-/// are propagated through the model, weighted by p(o | a, s'), and resampled
-/// systematically. Returns how many were added: `wanted`, or none when every
-/// weight was zero.
+/// Stage 2: particles by likelihood weighting: `wanted` prior states are
+/// propagated through the model, weighted by p(o | a, s'), and resampled
+/// systematically. With `thin` (the model generates particles of its own,
+/// stage 3), only as many as the weights support are added: their effective
+/// sample size, (sum w)^2 / sum w^2, at most `wanted`. A prior that explains
+/// the observation through one or two far-off states then adds a particle or
+/// two, not `wanted` copies of them, and the model's generation the rest.
+/// Returns how many were added (none when every weight was zero).
 template <class Model>
 std::size_t replenish_weighted(Search<Model>& s,
                                const std::vector<typename Model::State>& previous,
                                const typename Model::Action& action,
                                const typename Model::Observation& observation,
-                               std::size_t wanted) {
+                               std::size_t wanted, bool thin) {
   std::vector<typename Model::State> candidates;
+  std::vector<double> weights;
   std::vector<double> cumulative;
   candidates.reserve(wanted);
+  weights.reserve(wanted);
   cumulative.reserve(wanted);
   double total = 0.0;
+  double largest = 0.0;
   for (std::size_t i = 0; i < wanted; ++i) {
     const auto& state = previous[uniform_index(s.rng, previous.size())];
     if (s.model.is_terminal(state)) continue;
@@ -91,18 +98,32 @@ std::size_t replenish_weighted(Search<Model>& s,
     }
     if (w == 0.0) continue;
     total += w;
+    largest = std::max(largest, w);
+    weights.push_back(w);
     candidates.push_back(std::move(st.next_state));
     cumulative.push_back(total);
   }
   if (total <= 0.0) return 0;
-  const double stride = total / static_cast<double>(wanted);
+  std::size_t count = wanted;
+  if (thin) {
+    // Over the weights scaled by the largest, whose squares cannot underflow.
+    double sum = 0.0;
+    double squares = 0.0;
+    for (const double w : weights) {
+      sum += w / largest;
+      squares += (w / largest) * (w / largest);
+    }
+    const double effective = sum * sum / squares;
+    count = std::min(wanted, static_cast<std::size_t>(std::ceil(effective - 1e-9)));
+  }
+  const double stride = total / static_cast<double>(count);
   double target = uniform01(s.rng) * stride;
   std::size_t j = 0;
-  for (std::size_t i = 0; i < wanted; ++i, target += stride) {
+  for (std::size_t i = 0; i < count; ++i, target += stride) {
     while (j + 1 < cumulative.size() && cumulative[j] < target) ++j;
     s.tree.add_particle(candidates[j]);
   }
-  return wanted;
+  return count;
 }
 
 /// Tops the root up with `wanted` states consistent with taking `action` and
@@ -120,7 +141,8 @@ void replenish(Search<Model>& s, const std::vector<typename Model::State>& previ
   }
   if constexpr (HasObservationLikelihood<Model>) {
     if (added < wanted && !previous.empty()) {
-      added += replenish_weighted(s, previous, action, observation, wanted - added);
+      added += replenish_weighted(s, previous, action, observation, wanted - added,
+                                  HasParticleGeneration<Model>);
     }
   }
   if constexpr (HasParticleGeneration<Model>) {
