@@ -335,6 +335,72 @@ TEST(VictimSearch, GeneratedParticlesAgreeWithTheObservation) {
   for (const SearchState& s : elsewhere) EXPECT_FALSE(f.contains({s.victim_x, s.victim_y}));
 }
 
+TEST(VictimSearch, NoDetectionKeepsTheBeliefsVictimsWhereTheCameraDidNotLook) {
+  // Half the belief under the camera at (4, 3.1, 16), half far off. Without
+  // a miss, a step without a detection leaves only the far half; with a
+  // quarter of the steps over the victim missed, the near half keeps its
+  // posterior share, 0.5 * 0.25 / (0.5 * 0.25 + 0.5) = 0.2.
+  SearchProblem p = exact_problem();
+  abt::Rng rng(21);
+  SearchState near = at(4, 3.1, 16, 5, 4);
+  SearchState far = at(4, 3.1, 16, 20, 50);
+  const std::vector<SearchState> previous{near, far};
+  abt::sar::SearchObservation nothing;
+  nothing.x = 4.0;
+  nothing.y = 3.1;
+  nothing.z = 16.0;
+  const auto share_near = [&](const VictimSearchModel& model) {
+    const auto made = model.generate_particles(previous, Move::hover, nothing, 4000, rng);
+    EXPECT_EQ(made.size(), 4000U);
+    double count = 0.0;
+    for (const SearchState& s : made) {
+      EXPECT_FALSE(s.detected);
+      const bool at_near = s.victim_x == near.victim_x && s.victim_y == near.victim_y;
+      EXPECT_TRUE(at_near || (s.victim_x == far.victim_x && s.victim_y == far.victim_y));
+      count += at_near ? 1.0 : 0.0;
+    }
+    return count / static_cast<double>(made.size());
+  };
+  EXPECT_EQ(share_near(VictimSearchModel(p)), 0.0);
+  p.settings.miss_probability = 0.25;
+  // Standard error sqrt(0.2 * 0.8 / 4000) = 0.0063; allow four of them.
+  EXPECT_NEAR(share_near(VictimSearchModel(p)), 0.2, 0.026);
+}
+
+TEST(VictimSearch, MissesTheVictimUnderTheCameraAtTheMissProbability) {
+  SearchProblem p = exact_problem();
+  p.settings.miss_probability = 0.25;
+  const VictimSearchModel model(p);
+  abt::Rng rng(22);
+  double detected = 0.0;
+  constexpr int kSteps = 4000;
+  for (int i = 0; i < kSteps; ++i) {
+    const auto step = model.step(at(5, 5, 16, 6, 5.5), Move::hover, rng);
+    EXPECT_EQ(step.observation.detected, step.next_state.detected);
+    if (!step.next_state.detected) {
+      EXPECT_EQ(step.next_state.confidence, 0.0);
+    }
+    detected += step.next_state.detected ? 1.0 : 0.0;
+  }
+  // Standard error sqrt(0.75 * 0.25 / 4000) = 0.0068; allow four of them.
+  EXPECT_NEAR(detected / kSteps, 0.75, 0.028);
+  p.settings.miss_probability = 1.0;
+  EXPECT_THROW(VictimSearchModel{p}, abt::InvalidArgument);
+}
+
+TEST(VictimSearch, LikelihoodIsZeroBeyondThreeStandardDeviations) {
+  // No position noise here: the spread is half the 2 m bucket, 1 m.
+  const VictimSearchModel model(exact_problem());
+  const SearchState s = at(5, 5, 16, 20, 50);
+  abt::sar::SearchObservation o;
+  o.x = 7.9;
+  o.y = 5.0;
+  o.z = 16.0;
+  EXPECT_GT(model.observation_likelihood(s, Move::hover, o), 0.0);
+  o.x = 8.1;
+  EXPECT_EQ(model.observation_likelihood(s, Move::hover, o), 0.0);
+}
+
 TEST(VictimSearch, LikelihoodIsZeroWhenTheDetectionDisagrees) {
   const VictimSearchModel model(exact_problem());
   abt::Rng rng(10);

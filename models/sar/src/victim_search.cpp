@@ -44,8 +44,13 @@ void require(bool ok, std::string_view where, const char* field, const std::stri
   if (!ok) detail::raise<InvalidArgument>(std::string(where) + "." + field + ": " + what);
 }
 
+/// A Gaussian's weight, cut off at three standard deviations: an observation
+/// further from the state than that is one the model does not produce, so a
+/// belief that only holds such states is replenished from the observation
+/// (generate_particles) rather than resampled from a far-off state.
 double gaussian_weight(double difference, double sd) {
   const double u = difference / sd;
+  if (std::abs(u) > 3.0) return 0.0;
   return std::exp(-0.5 * u * u);
 }
 
@@ -96,6 +101,9 @@ void SearchSettings::validate(std::string_view where) const {
           "must be in (0, 1], got " + detail::format_number(confidence_bucket));
   require(finite(sweep_step) && sweep_step >= 0.0, where, "sweep_step",
           "must be >= 0, got " + detail::format_number(sweep_step));
+  require(finite(miss_probability) && miss_probability >= 0.0 && miss_probability < 1.0, where,
+          "miss_probability",
+          "must be in [0, 1), got " + detail::format_number(miss_probability));
   confidence_model().validate(where);
   reward.validate(std::string(where) + ".reward");
 }
@@ -452,7 +460,12 @@ VictimSearchModel::State VictimSearchModel::next_state(const State& s, Move a, R
   next.z = target.z();
   next.crashed =
       !problem_.occupancy.empty() && problem_.occupancy.path_blocked(here, target, set.uav_radius);
-  return arrive(next, here, a);
+  next = arrive(next, here, a);
+  if (next.detected && set.miss_probability > 0.0 && uniform01(rng) < set.miss_probability) {
+    next.detected = false;
+    next.confidence = 0.0;
+  }
+  return next;
 }
 
 VictimSearchModel::State VictimSearchModel::arrive(State s, const Eigen::Vector3d& from,
@@ -875,12 +888,12 @@ std::vector<VictimSearchModel::State> VictimSearchModel::generate_particles(
   out.reserve(count);
   constexpr int kTries = 64;
   for (std::size_t i = 0; i < count; ++i) {
-    const State base = previous.empty() ? sample_initial_state(rng)
-                                        : previous[uniform_index(rng, previous.size())];
-    State s = base;
-    s.steps = base.steps + 1;
+    State base = previous.empty() ? sample_initial_state(rng)
+                                  : previous[uniform_index(rng, previous.size())];
     const Eigen::Vector3d from{base.x, base.y, base.z};
     const bool sweep = a == Move::sweep && !sweep_length_.empty();
+    State s = base;
+    s.steps = base.steps + 1;
     s.out_of_region = !sweep && !setpoint(from, a).allFinite();
     if (sweep) s.sweep_at = sweep_move(from, base.sweep_at).sweep_at;
     s.x = o.x + set.position_noise * standard_normal(rng);
@@ -889,22 +902,36 @@ std::vector<VictimSearchModel::State> VictimSearchModel::generate_particles(
     s.crashed = false;
     const Eigen::Vector3d to{s.x, s.y, s.z};
     bool placed = false;
+    bool missed = false;
     for (int t = 0; t < kTries && !placed; ++t) {
       if (o.detected) {
         s.victim_present = true;
         s.victim_x = o.victim_x + set.victim_position_noise * standard_normal(rng);
         s.victim_y = o.victim_y + set.victim_position_noise * standard_normal(rng);
         placed = sees(from, to, a, {s.victim_x, s.victim_y});
-      } else if (!base.victim_present) {
-        s.victim_present = false;
+        continue;
+      }
+      // No detection: the victim of a previous particle (a fresh draw from
+      // the prior without one), kept where the camera did not look, and
+      // where it did with the chance of a missed detection.
+      const State& donor =
+          t == 0 || previous.empty() ? base : previous[uniform_index(rng, previous.size())];
+      s.victim_present = donor.victim_present;
+      if (!donor.victim_present) {
         s.victim_x = 0.0;
         s.victim_y = 0.0;
         placed = true;
-      } else {
-        const Eigen::Vector2d v = sample_victim(rng);
-        s.victim_x = v.x();
-        s.victim_y = v.y();
-        placed = !sees(from, to, a, v);
+        continue;
+      }
+      const Eigen::Vector2d v = previous.empty()
+                                    ? sample_victim(rng)
+                                    : Eigen::Vector2d(donor.victim_x, donor.victim_y);
+      s.victim_x = v.x();
+      s.victim_y = v.y();
+      placed = !sees(from, to, a, v);
+      if (!placed && set.miss_probability > 0.0 && uniform01(rng) < set.miss_probability) {
+        placed = true;
+        missed = true;
       }
     }
     if (!placed && !o.detected && problem_.prior.absent_probability > 0.0) {
@@ -916,6 +943,10 @@ std::vector<VictimSearchModel::State> VictimSearchModel::generate_particles(
     }
     if (!placed) continue;
     s = arrive(s, from, a);
+    if (missed) {
+      s.detected = false;
+      s.confidence = 0.0;
+    }
     if (s.detected == o.detected) out.push_back(s);
   }
   return out;

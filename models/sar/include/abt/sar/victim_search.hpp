@@ -150,8 +150,20 @@ struct SearchSettings {
   /// problem has a path; the revised preset: the survey speed times
   /// time_step).
   double sweep_step = 0.0;
+  /// The chance that a step with the victim under the camera reports no
+  /// detection, in [0, 1). 0 (the paper's model): one step without a
+  /// detection rules out every place the camera saw.
+  double miss_probability = 0.0;
   ConfidenceReading confidence_reading = ConfidenceReading::decreasing;
   double zeta_min = 0.10;  ///< minimum detection confidence
+  /// What the measured confidence of a step is a share of: false (the
+  /// paper's Eq. det-conf), all the step's frames; true, the frames that had
+  /// the detected victim in view (the positive ones and those whose
+  /// footprint held the estimate). The two agree while the UAV holds still;
+  /// on a move, a victim under the camera for a third of the step is
+  /// measured by those frames, not diluted by the two thirds that never
+  /// looked at it.
+  bool confidence_in_view = false;
   RewardConstants reward;
 
   /// Throws abt::InvalidArgument naming the field after `where` for any
