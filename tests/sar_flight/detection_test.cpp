@@ -62,6 +62,7 @@ TEST(DetectorProfile, ShippedFilesAreTheBuiltIns) {
     EXPECT_EQ(file.frame_rate, builtin.frame_rate);
     EXPECT_EQ(file.spurious_rate, builtin.spurious_rate);
     EXPECT_EQ(file.confirmation_threshold, builtin.confirmation_threshold);
+    EXPECT_EQ(file.miss_probability, builtin.miss_probability);
   }
 }
 
@@ -154,6 +155,7 @@ TEST(DetectorProfile, ParsesAndKeepsDefaults) {
   const DetectorProfile defaults;
   EXPECT_EQ(p.occlusion_exponent, defaults.occlusion_exponent);
   EXPECT_EQ(p.score_threshold, defaults.score_threshold);
+  EXPECT_EQ(p.miss_probability, 0.0);  // the paper's model
 }
 
 TEST(DetectorProfile, YamlErrorsNameLineColumnAndKey) {
@@ -163,6 +165,8 @@ TEST(DetectorProfile, YamlErrorsNameLineColumnAndKey) {
             "test.yaml:9:16: spurious_rate: must be in [0, 1], got 2");
   EXPECT_EQ(parse_error(minimal_profile() + "confirmation_threshold: 1.2\n"),
             "test.yaml:9:25: confirmation_threshold: must be in (0, 1], got 1.2");
+  EXPECT_EQ(parse_error(minimal_profile() + "miss_probability: 1\n"),
+            "test.yaml:9:19: miss_probability: must be in [0, 1), got 1");
   EXPECT_EQ(parse_error(replaced(minimal_profile(), "[16, 0.4]", "[4, 0.4]")),
             "test.yaml:6:5: detection[1]: heights must increase, got 4 after 5");
   EXPECT_EQ(parse_error(replaced(minimal_profile(), "frame_rate: 10", "frame_rate: fast")),

@@ -1,5 +1,5 @@
 // Planner presets (abt/sar/flight/preset.hpp): the paper's configuration
-// kept as it is, and the revision's two changes.
+// kept as it is, and the revision's changes.
 #include "abt/sar/flight/preset.hpp"
 
 #include <gtest/gtest.h>
@@ -26,6 +26,8 @@ TEST(PlannerPreset, PaperKeepsTheScenariosSettings) {
   EXPECT_EQ(out.reward.confirmation, 50.0);
   EXPECT_EQ(out.position_noise, trial.settings.position_noise);
   EXPECT_EQ(out.sweep_step, 0.0);  // the paper's seven moves
+  EXPECT_FALSE(out.confidence_in_view);
+  EXPECT_EQ(out.miss_probability, 0.0);
 }
 
 TEST(PlannerPreset, RevisedTakesTheDetectorsThresholdAndOutbidsHovering) {
@@ -42,6 +44,11 @@ TEST(PlannerPreset, RevisedTakesTheDetectorsThresholdAndOutbidsHovering) {
   EXPECT_NEAR(rgb.reward.confirmation, 1000.0, 1e-9);
   // The sweep flies the survey's 2 m/s for a 4 s step.
   EXPECT_DOUBLE_EQ(rgb.sweep_step, 8.0);
+  // The share of the frames that looked at the victim; the detector's miss.
+  EXPECT_TRUE(rgb.confidence_in_view);
+  EXPECT_EQ(rgb.miss_probability, DetectorProfile::builtin("rgb").miss_probability);
+  EXPECT_EQ(thermal.miss_probability, DetectorProfile::builtin("thermal").miss_probability);
+  EXPECT_GT(rgb.miss_probability, 0.0);
   // Nothing else moves.
   SearchSettings same = rgb;
   same.threshold = paper.threshold;

@@ -88,6 +88,40 @@ TEST(ObservationServer, BelowZetaMinIsNoDetection) {
   EXPECT_EQ(server.detections().size(), 4u);  // still recorded
 }
 
+TEST(ObservationServer, InViewTheShareIsOfTheFramesThatLookedAtTheVictim) {
+  // A step flown 8 m north at 16 m: the victim at (10, 27.5) comes into the
+  // footprint (5.17 m along the track) late, and the last 4 frames hold it.
+  // Of all 41 frames that is under zeta_min; of the frames that had it in
+  // view, a detection.
+  const abt::sar::Camera camera = abt::sar::Camera::rgb();
+  const Eigen::Vector2d victim{10.0, 27.5};
+  std::size_t looking = 0;
+  const auto fly = [&](ObservationServer& server) {
+    looking = 0;
+    for (int i = 0; i < 41; ++i) {
+      abt::sar::CameraPose pose;
+      pose.position = {10.0, 20.0 + 8.0 * i / 40.0, 16.0};
+      looking += abt::sar::project_footprint(camera, pose.position).contains(victim) ? 1 : 0;
+      Frame f;
+      if (i >= 37) f = frame_with({*abt::sar::project_to_image(camera, pose, victim)});
+      server.add(f, pose.position);
+    }
+  };
+  const Eigen::Vector3d end{10.0, 28.0, 16.0};
+  ObservationServer all(camera, 0.0, 0.10);
+  fly(all);
+  EXPECT_FALSE(all.observe(end, false).detected);
+  ObservationServer in_view(camera, 0.0, 0.10, true);
+  fly(in_view);
+  ASSERT_GT(looking, 4u);
+  ASSERT_LT(looking, 41u);
+  const abt::sar::SearchObservation o = in_view.observe(end, false);
+  EXPECT_TRUE(o.detected);
+  EXPECT_NEAR(o.victim_x, victim.x(), 1e-6);
+  EXPECT_NEAR(o.victim_y, victim.y(), 1e-6);
+  EXPECT_NEAR(o.confidence, 4.0 / static_cast<double>(looking), 1e-12);
+}
+
 TEST(ObservationServer, TheBestDetectionOfAFrameGivesThePosition) {
   const abt::sar::Camera camera = abt::sar::Camera::rgb();
   ObservationServer server(camera, 0.0, 0.10);

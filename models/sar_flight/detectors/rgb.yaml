@@ -126,3 +126,14 @@ score_threshold: 0.5
 # 0.6: the car, at 0.6 % of frames, fills 25 of a step's 41 frames with
 # probability under 1e-40.
 confirmation_threshold: 0.6
+
+# The chance the planner gives a step with the victim under the camera of
+# reporting no detection (the `revised` preset; the paper's model, and a
+# profile without the key, take 0: one step without a detection rules out
+# all the camera saw). The rule, the same for every shipped profile: the
+# share of such steps the simulator measures, rounded up to a tenth, so that
+# the planner never trusts a silent step more than the detector deserves.
+# Measured on 2026-12-23 over 30 runs each of offboard and hybrid mode at
+# L1, L2 and random sites (the planner steps whose reported pose had the
+# victim inside the footprint): 44 of 811, 5.4 %.
+miss_probability: 0.1

@@ -92,3 +92,14 @@ score_threshold: 0.5
 # 24 km/h is 0.504: 0.5. The cold car, at 0.05 % of frames, fills 32 of a
 # step's 63 frames with probability under 1e-80.
 confirmation_threshold: 0.5
+
+# The chance the planner gives a step with the victim under the camera of
+# reporting no detection (the `revised` preset; the paper's model, and a
+# profile without the key, take 0: one step without a detection rules out
+# all the camera saw). The rule, the same for every shipped profile: the
+# share of such steps the simulator measures, rounded up to a tenth, so that
+# the planner never trusts a silent step more than the detector deserves.
+# Measured on 2026-12-23 over 30 runs each of offboard and hybrid mode at
+# L1, L2 and random sites (the planner steps whose reported pose had the
+# victim inside the footprint): 46 of 794, 5.8 %.
+miss_probability: 0.1

@@ -121,7 +121,8 @@ class FlightController::Loop {
         observer_(observer),
         guard_(scenario.area, scenario.settings.z_min, scenario.settings.z_max,
                settings.guard_margin),
-        server_(scenario.camera, scenario.settings.yaw, scenario.settings.zeta_min),
+        server_(scenario.camera, scenario.settings.yaw, scenario.settings.zeta_min,
+                scenario.settings.confidence_in_view),
         seen_(std::make_shared<FootprintMap>(scenario.area, scenario.footprint_cell)) {
     record_.run.mode = settings.flight.mode;
   }

@@ -80,6 +80,10 @@ void check_profile(const DetectorProfile& p, Fail&& fail) {
     fail("confirmation_threshold",
          "must be in (0, 1], got " + detail::format_number(p.confirmation_threshold));
   }
+  if (!(p.miss_probability >= 0.0 && p.miss_probability < 1.0)) {
+    fail("miss_probability",
+         "must be in [0, 1), got " + detail::format_number(p.miss_probability));
+  }
 }
 
 /// A list of [height, value] pairs.
@@ -113,7 +117,7 @@ DetectorProfile read_profile(const Field& doc) {
                                    "values (see models/sar_flight/detectors/rgb.yaml)");
   }
   DetectorProfile p;
-  const std::array<std::pair<const char*, double*>, 10> numbers = {{
+  const std::array<std::pair<const char*, double*>, 11> numbers = {{
       {"frame_rate", &p.frame_rate},
       {"occlusion_exponent", &p.occlusion_exponent},
       {"shake_scale_deg", &p.shake_scale_deg},
@@ -124,11 +128,12 @@ DetectorProfile read_profile(const Field& doc) {
       {"score_sd", &p.score_sd},
       {"score_threshold", &p.score_threshold},
       {"confirmation_threshold", &p.confirmation_threshold},
+      {"miss_probability", &p.miss_probability},
   }};
   doc.only_keys({"name", "camera", "detection", "look_alike", "frame_rate", "occlusion_exponent",
                  "shake_scale_deg", "spurious_rate", "pixel_noise", "true_score_mean",
                  "false_score_mean", "score_sd", "score_threshold",
-                 "confirmation_threshold"});
+                 "confirmation_threshold", "miss_probability"});
   p.name = doc.at("name").as_string();
   p.camera = doc.at("camera").as_string();
   p.detection = read_curve(doc.at("detection"));

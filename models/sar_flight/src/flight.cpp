@@ -98,12 +98,15 @@ void FlightSettings::validate(std::string_view where) const {
           "planner.boot_episodes", "the boot needs an episode or a wall-clock budget");
 }
 
-ObservationServer::ObservationServer(Camera camera, double yaw, double zeta_min)
-    : camera_(std::move(camera)), yaw_(yaw), zeta_min_(zeta_min) {}
+ObservationServer::ObservationServer(Camera camera, double yaw, double zeta_min, bool in_view)
+    : camera_(std::move(camera)), yaw_(yaw), zeta_min_(zeta_min), in_view_(in_view) {}
 
 void ObservationServer::add(const Frame& frame, const Eigen::Vector3d& reported) {
   ++frames_;
-  if (frame.detections.empty()) return;
+  if (frame.detections.empty()) {
+    if (in_view_) poses_.push_back(reported);
+    return;
+  }
   CameraPose pose;
   pose.position = reported;
   pose.yaw = yaw_;
@@ -131,11 +134,18 @@ SearchObservation ObservationServer::observe(const Eigen::Vector3d& reported,
   o.z = reported.z();
   o.obstacle_ahead = obstacle_ahead;
   if (frames_ == 0 || positive_ == 0) return o;
-  const double share = static_cast<double>(positive_) / static_cast<double>(frames_);
+  const Eigen::Vector2d mean = best_sum_ / static_cast<double>(positive_);
+  std::size_t looked = frames_;
+  if (in_view_) {
+    looked = positive_;
+    for (const Eigen::Vector3d& pose : poses_) {
+      if (project_footprint(camera_, pose, yaw_).contains(mean)) ++looked;
+    }
+  }
+  const double share = static_cast<double>(positive_) / static_cast<double>(looked);
   if (share < zeta_min_) return o;
   o.detected = true;
   o.confidence = share;
-  const Eigen::Vector2d mean = best_sum_ / static_cast<double>(positive_);
   o.victim_x = mean.x();
   o.victim_y = mean.y();
   return o;
@@ -144,6 +154,7 @@ SearchObservation ObservationServer::observe(const Eigen::Vector3d& reported,
 void ObservationServer::clear() {
   frames_ = 0;
   positive_ = 0;
+  poses_.clear();
   best_sum_.setZero();
   detections_.clear();
 }

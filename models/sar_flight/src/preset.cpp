@@ -42,6 +42,8 @@ SearchSettings preset_settings(const Scenario& scenario, const DetectorProfile& 
   const double horizon = out.discount < 1.0 ? 1.0 / (1.0 - out.discount) : steps;
   k.confirmation = std::max(k.confirmation, 2.0 * std::abs(k.detection) * horizon);
   out.sweep_step = scenario.survey.speed * out.time_step;
+  out.confidence_in_view = true;
+  out.miss_probability = detector.miss_probability;
   return out;
 }
 

@@ -53,11 +53,17 @@ struct DetectorProfile {
   /// detector under the `revised` planner preset (preset.hpp), in (0, 1];
   /// the paper's zeta (0.85) unless the profile gives its own.
   double confirmation_threshold = 0.85;
+  /// The planner's chance that a step with the victim under the camera
+  /// reports no detection with this detector (SearchSettings::
+  /// miss_probability under the `revised` preset), in [0, 1); 0, the
+  /// paper's model, unless the profile gives its own.
+  double miss_probability = 0.0;
 
   /// Throws abt::InvalidArgument naming the field after `where`: a non-
   /// positive frame rate or shake scale, a probability outside [0, 1], curve
   /// heights not increasing, an empty curve, a negative or non-finite value,
-  /// an empty name or camera, a confirmation threshold outside (0, 1].
+  /// an empty name or camera, a confirmation threshold outside (0, 1], a
+  /// miss probability outside [0, 1).
   void validate(std::string_view where = "detector") const;
 
   /// The shipped profiles: "rgb" (MobileNet SSD on the RGB camera) and

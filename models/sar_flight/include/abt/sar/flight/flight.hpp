@@ -107,8 +107,10 @@ struct DetectionRecord {
 /// the measured confidence (Eq. det-conf), and the obstacle flag.
 class ObservationServer {
  public:
-  /// `zeta_min`: the least share of positive frames that counts as a detection.
-  ObservationServer(Camera camera, double yaw, double zeta_min);
+  /// `zeta_min`: the least share of positive frames that counts as a
+  /// detection. `in_view`: the share is of the frames that had the estimate
+  /// in view (SearchSettings::confidence_in_view), not of all the step's.
+  ObservationServer(Camera camera, double yaw, double zeta_min, bool in_view = false);
 
   /// Adds a frame seen from `reported` (the GNSS position at the frame).
   void add(const Frame& frame, const Eigen::Vector3d& reported);
@@ -126,7 +128,9 @@ class ObservationServer {
   Camera camera_;
   double yaw_ = 0.0;
   double zeta_min_ = 0.0;
+  bool in_view_ = false;
   std::size_t frames_ = 0;
+  std::vector<Eigen::Vector3d> poses_;  ///< of the frames without a detection (in_view)
   std::size_t positive_ = 0;
   Eigen::Vector2d best_sum_ = Eigen::Vector2d::Zero();
   std::vector<DetectionRecord> detections_;

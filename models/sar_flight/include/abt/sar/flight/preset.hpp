@@ -6,7 +6,7 @@
 /// - `paper`: the planner's settings exactly as the scenario gives them (the
 ///   shipped field trial gives Sandino et al.'s Tab. initial_conds and
 ///   reward_vars), so that the paper's tables can be reproduced;
-/// - `revised` (the default): the same, with three changes:
+/// - `revised` (the default): the same, with five changes:
 ///   - the confirmation threshold zeta is the detector's own
 ///     (`DetectorProfile::confirmation_threshold`): the share of a step's
 ///     frames that its payload delivers over a victim in view in the
@@ -21,7 +21,15 @@
 ///     its lawnmower a step), and values a victim ahead on it by the steps
 ///     the sweep takes to see it: the paper's seven moves alone, valued by a
 ///     straight flight to each possible victim, draw the UAV to the middle
-///     of the belief and leave the area's edges unsearched.
+///     of the belief and leave the area's edges unsearched;
+///   - a step's measured confidence is the share of the frames that had the
+///     detected victim in view (`confidence_in_view`), so that a victim
+///     passed at survey speed, under the camera for part of a step, is not
+///     lost below zeta_min among frames that never looked at it;
+///   - the planner's model misses a victim under the camera with the
+///     detector's own chance (`DetectorProfile::miss_probability`), so that
+///     one step without a detection does not rule out every place the
+///     camera saw.
 
 #include <cstdint>
 #include <string_view>
