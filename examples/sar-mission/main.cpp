@@ -368,6 +368,7 @@ int onboard_command(const Options& o) {
   run.mean_wind = vehicle.world().mean_wind_speed();
   run.distance = vehicle.autopilot().distance_flown();
   score_reports(run, scenario.world.match_radius);
+  count_steps_over_victim(run, scenario.camera, scenario.settings.yaw);
 
   const fs::path dir = o.out;
   make_dir(dir);

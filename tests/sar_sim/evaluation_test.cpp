@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "abt/sar/sim/mission.hpp"
 #include "sar/sar_test_support.hpp"
 
 namespace {
@@ -58,6 +59,36 @@ TEST(Evaluation, TimesOnlyOverLocatedRuns) {
   const EvaluationCell none = abt::sar::summarise(FlightMode::offboard, "L2", {});
   EXPECT_TRUE(std::isnan(none.true_positive));
   EXPECT_TRUE(std::isnan(none.mean_time));
+}
+
+TEST(Evaluation, CountsThePlannerStepsOverTheVictimThatStayedSilent) {
+  // The victim at (10, 20). RGB at 16 m: 7.01 x 5.17 m. Steps ending over it
+  // (one silent, one detected), one 5 m east of it (outside), one with no
+  // pose (not counted).
+  RunRecord run = outcome(true, false, 100.0);
+  run.victim = Eigen::Vector2d(10.0, 20.0);
+  const auto step = [](double x, double y, bool detected) {
+    abt::sar::StepRecord s;
+    s.observation.x = x;
+    s.observation.y = y;
+    s.observation.z = 16.0;
+    s.observation.detected = detected;
+    return s;
+  };
+  run.steps = {step(10.0, 20.0, false), step(11.0, 21.0, true), step(15.0, 20.0, false),
+               step(std::nan(""), 20.0, false)};
+  abt::sar::count_steps_over_victim(run, abt::sar::Camera::rgb(), 0.0);
+  EXPECT_EQ(run.steps_over_victim, 2u);
+  EXPECT_EQ(run.silent_over_victim, 1u);
+  RunRecord none = outcome(true, false, 100.0);
+  none.steps = run.steps;
+  abt::sar::count_steps_over_victim(none, abt::sar::Camera::rgb(), 0.0);  // no victim
+  EXPECT_EQ(none.steps_over_victim, 0u);
+  const std::vector<RunRecord> runs = {run, run, none};
+  EXPECT_DOUBLE_EQ(abt::sar::summarise(FlightMode::offboard, "L1", runs).silent_over_victim, 0.5);
+  EXPECT_TRUE(std::isnan(
+      abt::sar::summarise(FlightMode::offboard, "L1", std::vector<RunRecord>{none})
+          .silent_over_victim));
 }
 
 TEST(Evaluation, PaperFigures) {

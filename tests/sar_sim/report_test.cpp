@@ -371,7 +371,7 @@ EvaluationCell cell(FlightMode mode, std::string site, std::size_t runs, double 
   c.true_positive = tp;
   c.false_positive = fp;
   c.false_negative = fn;
-  c.mean_time = c.sd_time = c.se_time = kNan;
+  c.mean_time = c.sd_time = c.se_time = c.silent_over_victim = kNan;
   return c;
 }
 
@@ -405,6 +405,7 @@ TEST(ReportTables, RowsInThePapersOrderBesideItsFigures) {
   cells[1].mean_inspections = 1.25;
   cells[1].max_planning_ms = 12.0;
   cells[1].crashes = 1;
+  cells[1].silent_over_victim = 0.0625;
   cells[2].located = 6;
   cells[2].mean_time = 150.123;
   cells[2].sd_time = 20.5;
@@ -420,7 +421,7 @@ TEST(ReportTables, RowsInThePapersOrderBesideItsFigures) {
   const std::size_t accuracy = line_index(
       lines,
       "| mode (site) | runs | TP % | FP % | FN % | crashes | paper runs | paper TP % | paper FP % "
-      "| paper FN % | inspections / run |");
+      "| paper FN % | inspections / run | silent over victim % |");
   const std::size_t timing = line_index(
       lines,
       "| mode (site) | located | mean (s) | SD | SE | paper mean | paper SD | paper SE | max "
@@ -428,7 +429,7 @@ TEST(ReportTables, RowsInThePapersOrderBesideItsFigures) {
       accuracy);
   EXPECT_EQ(lines.at(accuracy + 1),
             "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | "
-            "---: | ---: |");
+            "---: | ---: | ---: |");
 
   // Both tables: the paper's row order, then the others.
   const std::vector<std::string> order = {"mission (L1)",   "offboard (L1)", "hybrid (L1)",
@@ -441,11 +442,11 @@ TEST(ReportTables, RowsInThePapersOrderBesideItsFigures) {
     }
   }
   EXPECT_EQ(lines.at(accuracy + 2 + 1),
-            "| offboard (L1) | 10 | 60.0 | 10.0 | 40.0 | 0 | 7 | 57.1 | 0.0 | 42.9 | 0.00 |");
+            "| offboard (L1) | 10 | 60.0 | 10.0 | 40.0 | 0 | 7 | 57.1 | 0.0 | 42.9 | 0.00 | - |");
   EXPECT_EQ(lines.at(accuracy + 2 + 5),
-            "| hybrid (L2) | 7 | 71.4 | 28.6 | 28.6 | 0 | 7 | 71.4 | 28.6 | 28.6 | 0.00 |");
+            "| hybrid (L2) | 7 | 71.4 | 28.6 | 28.6 | 0 | 7 | 71.4 | 28.6 | 28.6 | 0.00 | - |");
   EXPECT_EQ(lines.at(accuracy + 2 + 6),
-            "| hybrid (random) | 4 | 50.0 | 25.0 | 50.0 | 1 | - | - | - | - | 1.25 |");
+            "| hybrid (random) | 4 | 50.0 | 25.0 | 50.0 | 1 | - | - | - | - | 1.25 | 6.2 |");
   EXPECT_EQ(lines.at(timing + 2 + 0),
             "| mission (L1) | 5/5 | 166.00 | 1.00 | 0.45 | 169.67 | - | - | 0.00 |");
   EXPECT_EQ(lines.at(timing + 2 + 1),

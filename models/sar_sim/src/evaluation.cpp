@@ -49,7 +49,11 @@ EvaluationCell summarise(FlightMode mode, const std::string& site,
   std::vector<double> times;
   double flight = 0.0;
   double inspections = 0.0;
+  std::size_t over = 0;
+  std::size_t silent = 0;
   for (const RunRecord& r : runs) {
+    over += r.steps_over_victim;
+    silent += r.silent_over_victim;
     cell.true_positive += r.true_positive ? 1.0 : 0.0;
     cell.false_positive += r.false_positive ? 1.0 : 0.0;
     cell.false_negative += r.false_negative ? 1.0 : 0.0;
@@ -60,6 +64,8 @@ EvaluationCell summarise(FlightMode mode, const std::string& site,
     cell.crashes += r.crashed ? 1 : 0;
   }
   const double nan = std::numeric_limits<double>::quiet_NaN();
+  cell.silent_over_victim =
+      over == 0 ? nan : static_cast<double>(silent) / static_cast<double>(over);
   const double n = static_cast<double>(runs.size());
   if (runs.empty()) {
     cell.true_positive = cell.false_positive = cell.false_negative = nan;

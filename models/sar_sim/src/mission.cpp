@@ -56,6 +56,21 @@ void score_reports(RunRecord& run, double match_radius) {
   run.false_negative = run.victim.has_value() && !run.true_positive;
 }
 
+void count_steps_over_victim(RunRecord& run, const Camera& camera, double yaw) {
+  run.steps_over_victim = 0;
+  run.silent_over_victim = 0;
+  if (!run.victim) return;
+  for (const StepRecord& step : run.steps) {
+    const SearchObservation& o = step.observation;
+    const Eigen::Vector3d reported{o.x, o.y, o.z};
+    if (!reported.allFinite() || !project_footprint(camera, reported, yaw).contains(*run.victim)) {
+      continue;
+    }
+    ++run.steps_over_victim;
+    run.silent_over_victim += o.detected ? 0 : 1;
+  }
+}
+
 RunRecord run_mission(const SimScenario& scenario, const MissionSettings& settings,
                       std::optional<Eigen::Vector2d> victim, std::string site, std::uint64_t seed) {
   settings.validate();
@@ -92,6 +107,7 @@ RunRecord run_mission(const SimScenario& scenario, const MissionSettings& settin
   record.crashed = vehicle.crashed();
   if (record.crashed) record.end_reason = "crashed";
   score_reports(record, scenario.world.match_radius);
+  count_steps_over_victim(record, scenario.camera, scenario.settings.yaw);
   return record;
 }
 

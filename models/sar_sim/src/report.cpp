@@ -621,7 +621,8 @@ std::string format_tables(std::span<const EvaluationCell> cells) {
   const std::vector<TableRow> rows = table_rows(cells);
   support::Table outcomes =
       figures_table({"mode (site)", "runs", "TP %", "FP %", "FN %", "crashes", "paper runs",
-                     "paper TP %", "paper FP %", "paper FN %", "inspections / run"});
+                     "paper TP %", "paper FP %", "paper FN %", "inspections / run",
+                     "silent over victim %"});
   for (const TableRow& row : rows) {
     const EvaluationCell& c = *row.cell;
     const std::optional<PaperRow>& p = row.paper;
@@ -629,7 +630,7 @@ std::string format_tables(std::span<const EvaluationCell> cells) {
                       percent(c.false_positive), percent(c.false_negative),
                       std::to_string(c.crashes), p ? std::to_string(p->runs) : "-", p ? percent(p->true_positive) : "-",
                       p ? percent(p->false_positive) : "-", p ? percent(p->false_negative) : "-",
-                      format_finite(c.mean_inspections, 2)});
+                      format_finite(c.mean_inspections, 2), percent(c.silent_over_victim)});
   }
   support::Table durations =
       figures_table({"mode (site)", "located", "mean (s)", "SD", "SE", "paper mean", "paper SD",
@@ -644,7 +645,10 @@ std::string format_tables(std::span<const EvaluationCell> cells) {
                        p ? optional_time(p->sd_time) : "-", p ? optional_time(p->se_time) : "-",
                        format_finite(c.max_planning_ms, 2)});
   }
-  return "Detection outcomes per run (paper: Tab. metrics_rgb)\n\n" +
+  return "Detection outcomes per run (paper: Tab. metrics_rgb). Silent over victim: of the "
+         "planner steps that ended with the victim under the camera (at the reported pose), the "
+         "share that reported no detection, what a detector profile's miss_probability is "
+         "fitted to\n\n" +
          support::render_markdown(outcomes) +
          "\nTime to locate the victim, s, over the runs that located it (paper: Tab. "
          "duration_rgb; it gives mission mode one figure for both sites)\n\n" +
@@ -786,6 +790,8 @@ Json run_log(const SimScenario& scenario, const RunRecord& run) {
         {"false_positive", run.false_positive},
         {"false_negative", run.false_negative},
         {"time_to_locate", run.time_to_locate ? Json(*run.time_to_locate) : Json(nullptr)}}},
+      {"steps_over_victim", run.steps_over_victim},
+      {"silent_over_victim", run.silent_over_victim},
       {"max_planning_ms", run.max_planning_ms},
       {"boot_planning_ms", run.boot_planning_ms},
       {"frames", run.frames},

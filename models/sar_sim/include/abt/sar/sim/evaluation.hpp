@@ -36,6 +36,9 @@ struct EvaluationCell {
   double mean_inspections = 0.0;
   double max_planning_ms = 0.0;  ///< the longest planning step of all runs
   std::size_t crashes = 0;
+  /// Of the planner steps over the victim (RunRecord::steps_over_victim),
+  /// the share that reported no detection; NaN without one.
+  double silent_over_victim = 0.0;
 };
 
 /// The paper's figures for a row (Tabs. metrics_rgb and duration_rgb), when

@@ -48,11 +48,20 @@ struct RunRecord : FlightRecord {
   /// Time of the first true report (mission mode: the survey's end, when
   /// the recorded detections are read, as in the paper).
   std::optional<double> time_to_locate;
+  /// Planner steps that ended with the victim inside the camera's footprint
+  /// at the reported pose, and of them those that reported no detection:
+  /// what DetectorProfile::miss_probability is fitted to.
+  std::size_t steps_over_victim = 0;
+  std::size_t silent_over_victim = 0;
 };
 
 /// The paper's outcome of `run`'s reports against its victim: sets the
 /// true/false positive and false negative flags and the time to locate.
 void score_reports(RunRecord& run, double match_radius);
+
+/// Sets `run`'s steps_over_victim and silent_over_victim from its planner
+/// steps, with the footprint of `camera` at each step's reported pose.
+void count_steps_over_victim(RunRecord& run, const Camera& camera, double yaw);
 
 /// Runs one mission. The victim is at `victim` (nullopt: none); `site`
 /// names it in the record. The path in the record is the truth. Throws
