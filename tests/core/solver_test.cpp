@@ -195,19 +195,25 @@ TEST(Update, FallsBackToTheModelsParticleGeneration) {
   for (int s : solver.root_particles()) EXPECT_EQ(s, 1);
 }
 
-TEST(Update, WeightsOnlyAsManyParticlesAsTheirEffectiveSizeAndGeneratesTheRest) {
-  // Reading 20 off a dial at 0..9: no episode saw it, and of the 300 prior
-  // states drawn the weighting keeps the 9s alone (an 8 weighs e^-11.5 as
-  // much), about a tenth of them, an effective sample of that many. Those
-  // stay; the model generates the rest (20s), not 300 copies of the 9s.
-  SolverOptions options = seeded(15);
+/// The 300 root particles after reading 20 off a Dial of the given spread
+/// (an observation no episode saw).
+std::vector<int> dial_after_reading_20(double spread, std::uint64_t seed) {
+  SolverOptions options = seeded(seed);
   options.min_particles = 300;
-  Solver<abt::testing::Dial> solver(abt::testing::Dial{}, options);
+  Solver<abt::testing::Dial> solver(abt::testing::Dial{.spread = spread}, options);
   solver.improve(Budget::episodes(400));
   const auto result = solver.update(0, 20);
   EXPECT_EQ(result.status, abt::UpdateStatus::unseen_observation);
-  ASSERT_EQ(result.particles, 300u);
-  const auto particles = solver.root_particles();
+  EXPECT_EQ(result.particles, 300u);
+  return solver.root_particles();
+}
+
+TEST(Update, WeightsOnlyAsManyParticlesAsTheirEffectiveSizeAndGeneratesTheRest) {
+  // Reading 20 off a dial at 0..9 (spread 1): of the 300 prior states drawn
+  // the weighting keeps the 9s alone (an 8 weighs e^-11.5 as much), about a
+  // tenth of them, an effective sample of that many. Those stay; the model
+  // generates the rest (20s), not 300 copies of the 9s.
+  const std::vector<int> particles = dial_after_reading_20(1.0, 15);
   const auto nines = std::count(particles.begin(), particles.end(), 9);
   EXPECT_EQ(nines + std::count(particles.begin(), particles.end(), 20), 300);
   // Binomial(300, 0.1): 30 +- 5.2; allow three standard deviations.
@@ -218,14 +224,7 @@ TEST(Update, WeightsOnlyAsManyParticlesAsTheirEffectiveSizeAndGeneratesTheRest) 
 TEST(Update, KeepsTheWeightedBeliefWhenItsWeightsAreEven) {
   // A reading 1000 wide weighs every dial position nearly alike: the
   // weighting supports all 300 particles, and none is generated.
-  SolverOptions options = seeded(16);
-  options.min_particles = 300;
-  Solver<abt::testing::Dial> solver(abt::testing::Dial{.spread = 1000.0}, options);
-  solver.improve(Budget::episodes(400));
-  const auto result = solver.update(0, 20);
-  EXPECT_EQ(result.status, abt::UpdateStatus::unseen_observation);
-  ASSERT_EQ(result.particles, 300u);
-  const auto particles = solver.root_particles();
+  const std::vector<int> particles = dial_after_reading_20(1000.0, 16);
   EXPECT_EQ(std::count(particles.begin(), particles.end(), 20), 0);
   EXPECT_GT(std::count(particles.begin(), particles.end(), 0), 0);
   EXPECT_GT(std::count(particles.begin(), particles.end(), 9), 0);

@@ -210,6 +210,12 @@ TEST(VictimSearch, WholeAreaSeenEndsTheSearch) {
   const VictimSearchModel model(p);
   EXPECT_TRUE(model.area_explored());
   EXPECT_TRUE(model.is_terminal(at(5, 5, 16, 50, 50)));
+  // A camera that can miss the victim leaves it possibly anywhere it
+  // looked: the search goes on.
+  p.settings.miss_probability = 0.1;
+  const VictimSearchModel missing(p);
+  EXPECT_FALSE(missing.area_explored());
+  EXPECT_FALSE(missing.is_terminal(at(5, 5, 16, 50, 50)));
 }
 
 TEST(VictimSearch, AreaPriorSpreadsOverTheSurvey) {

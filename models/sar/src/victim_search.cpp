@@ -175,7 +175,8 @@ VictimSearchModel::VictimSearchModel(SearchProblem problem) : problem_(std::move
     }
   }
   if (!problem_.seen) problem_.seen = std::make_shared<const FootprintMap>(problem_.area, 0.5);
-  explored_ = problem_.seen->seen_cells() == problem_.seen->area_cells();
+  explored_ = set.coverage_ends_search() &&
+              problem_.seen->seen_cells() == problem_.seen->area_cells();
   confidence_ = set.confidence_model();
   extent_at_top_ = footprint_extent(problem_.camera, set.z_max);
   yaw_cos_ = std::cos(set.yaw);
@@ -567,7 +568,8 @@ void VictimSearchModel::add_seen(const GroundSeen& change) {
   // keep what they had.
   auto seen = std::make_shared<FootprintMap>(*problem_.seen);
   seen->mark_seen(f);
-  const bool explored = seen->seen_cells() == seen->area_cells();
+  const bool explored = problem_.settings.coverage_ends_search() &&
+                        seen->seen_cells() == seen->area_cells();
   problem_.seen = std::move(seen);
   explored_ = explored;
 }

@@ -539,7 +539,7 @@ class FlightController::Loop {
         return plan_steps(prior, max_steps - step - 1, inspection);
       }
       if (inspection && planner_.absent_share() >= settings_.flight.discard_belief) return false;
-      if (seen_->coverage() >= 1.0) {
+      if (seen_->coverage() >= 1.0 && scenario_.settings.coverage_ends_search()) {
         record_.run.end_reason = "area covered";
         return false;
       }

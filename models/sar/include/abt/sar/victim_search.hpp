@@ -20,7 +20,8 @@
 ///   limit stops at it (so that z_min = 5.25 m is reachable in 2 m steps);
 /// - a crash (an obstacle within the UAV's radius of the path flown) ends the
 ///   episode; so does c_v >= zeta, t >= t_max, or a seen map that already
-///   covers the whole area;
+///   covers the whole area (when the model misses nothing:
+///   SearchSettings::coverage_ends_search);
 /// - eps is measured on the footprint map the model is given (what the real
 ///   camera has seen before planning); the mission layer keeps that map;
 /// - the obstacle flag says whether repeating the action would hit an
@@ -152,7 +153,9 @@ struct SearchSettings {
   double sweep_step = 0.0;
   /// The chance that a step with the victim under the camera reports no
   /// detection, in [0, 1). 0 (the paper's model): one step without a
-  /// detection rules out every place the camera saw.
+  /// detection rules out every place the camera saw, and a seen map that
+  /// covers the area ends the search; above 0 the victim may still be where
+  /// the camera looked, and the search goes on.
   double miss_probability = 0.0;
   ConfidenceReading confidence_reading = ConfidenceReading::decreasing;
   double zeta_min = 0.10;  ///< minimum detection confidence
@@ -170,6 +173,10 @@ struct SearchSettings {
   /// non-finite or out-of-range value (z_min >= z_max, overlap outside
   /// [0, 1), a discount outside (0, 1], a non-positive step, bucket or time).
   void validate(std::string_view where = "settings") const;
+
+  /// Whether a seen map that covers the whole area ends the search (every
+  /// state terminal): only when the camera misses nothing.
+  [[nodiscard]] bool coverage_ends_search() const { return miss_probability == 0.0; }
 
   [[nodiscard]] ConfidenceModel confidence_model() const {
     return {zeta_min, z_min, z_max, confidence_reading};
@@ -360,7 +367,8 @@ class VictimSearchModel {
   /// The modelled confidence of a victim seen from `uav` (Eq. zeta with the
   /// Manhattan distance |dx| + |dy| + z).
   [[nodiscard]] double modelled_confidence(const State& s) const;
-  /// Whether the seen map already covers the whole area.
+  /// Whether the seen map already covers the whole area and that ends the
+  /// search (SearchSettings::coverage_ends_search).
   [[nodiscard]] bool area_explored() const { return explored_; }
 
  private:
