@@ -115,6 +115,17 @@ TEST(FootprintMap, MarkedFootprintHasOverlapOne) {
   EXPECT_EQ(map.seen_cells(), count_cells(map, f, {}).in_footprint);
 }
 
+TEST(FootprintMap, SeenAtTellsAPointsCell) {
+  FootprintMap map(survey_area(), 0.5);
+  // At heading 0 the RGB footprint at 16 m is 7.01 m wide (x) and 5.17 m long.
+  map.mark_seen(rgb_at(12.0, 30.0, 16.0));
+  EXPECT_TRUE(map.seen_at({12.0, 30.0}));
+  EXPECT_TRUE(map.seen_at({14.5, 31.5}));
+  EXPECT_FALSE(map.seen_at({12.0, 36.0}));
+  EXPECT_FALSE(map.seen_at({-50.0, 30.0}));  // off the grid
+  EXPECT_FALSE(map.seen_at({std::nan(""), 30.0}));
+}
+
 TEST(FootprintMap, HalfOverlappingFootprintsGiveAboutHalf) {
   FootprintMap map(survey_area(), 0.5);
   const Footprint first = rgb_at(10.0, 30.0, 16.0);

@@ -218,6 +218,39 @@ TEST(VictimSearch, WholeAreaSeenEndsTheSearch) {
   EXPECT_FALSE(missing.is_terminal(at(5, 5, 16, 50, 50)));
 }
 
+TEST(VictimSearch, AreaPriorDrawsTheVictimWhereTheCameraHasNotLooked) {
+  // The southern half of the area seen: the paper's model puts no victim
+  // there; with a miss probability of 0.25 it keeps a share of
+  // 0.25 / (0.25 + 1) = 0.2 of them there (the halves are nearly equal).
+  SearchProblem p = exact_problem();
+  auto seen = std::make_shared<abt::sar::FootprintMap>(p.area, 0.5);
+  for (double x = 0; x <= 26; x += 3) {
+    for (double y = 0; y <= 28; y += 2) {
+      seen->mark_seen(VictimSearchModel(p).footprint_at({x, y, 16}));
+    }
+  }
+  ASSERT_GT(seen->coverage(), 0.4);
+  ASSERT_LT(seen->coverage(), 0.6);
+  p.seen = seen;
+  const auto share_seen = [&](const SearchProblem& problem) {
+    const VictimSearchModel model(problem);
+    abt::Rng rng(23);
+    double in_seen = 0.0;
+    constexpr int kDraws = 4000;
+    for (int i = 0; i < kDraws; ++i) {
+      const SearchState s = model.sample_initial_state(rng);
+      in_seen += seen->seen_at({s.victim_x, s.victim_y}) ? 1.0 : 0.0;
+    }
+    return in_seen / kDraws;
+  };
+  EXPECT_EQ(share_seen(p), 0.0);
+  p.settings.miss_probability = 0.25;
+  const double c = seen->coverage();
+  const double expected = 0.25 * c / (0.25 * c + (1.0 - c));
+  // Standard error about 0.0064 at 4000 draws; allow four of them.
+  EXPECT_NEAR(share_seen(p), expected, 0.026);
+}
+
 TEST(VictimSearch, AreaPriorSpreadsOverTheSurvey) {
   const VictimSearchModel model(exact_problem());
   abt::Rng rng(7);

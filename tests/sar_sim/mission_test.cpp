@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "abt/sar/flight/lawnmower.hpp"
+#include "abt/sar/flight/preset.hpp"
 #include "abt/sar/image.hpp"
 #include "sar/sar_test_support.hpp"
 
@@ -219,6 +220,41 @@ TEST(Mission, OffboardEndsOnTheMeasuredConfidence) {
     EXPECT_EQ(run.reports.front().time, run.flight_time);
   }
   EXPECT_GT(reported, 0);
+}
+
+TEST(Mission, OffboardHandsEachDetectionToAnInspectionUnderTheRevisedPreset) {
+  // Under the revised preset (SearchSettings::offboard_inspections) the step
+  // that first detects the victim ends the search's planner and starts an
+  // inspection at the detection, as hybrid mode does; a confirmed
+  // inspection ends the run.
+  SimScenario revised = trial();
+  revised.settings = abt::sar::preset_settings(revised, abt::sar::DetectorProfile::builtin("rgb"),
+                                               abt::sar::PlannerPreset::revised);
+  ASSERT_TRUE(revised.settings.offboard_inspections);
+  int inspected = 0;
+  int confirmed = 0;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    const RunRecord run = abt::sar::run_mission(revised, quick(FlightMode::offboard),
+                                                revised.world.site("L2").position, "L2", seed);
+    std::size_t handed = 0;
+    for (const auto& step : run.steps) {
+      if (step.update != "inspection") continue;
+      EXPECT_TRUE(step.observation.detected) << "seed " << seed << " step " << step.step;
+      ASSERT_LT(handed, run.inspections.size()) << "seed " << seed;
+      const abt::sar::InspectionRecord& i = run.inspections[handed++];
+      EXPECT_EQ(i.at, Eigen::Vector2d(step.observation.victim_x, step.observation.victim_y));
+      EXPECT_GE(i.start, step.time);
+    }
+    EXPECT_EQ(handed, run.inspections.size()) << "seed " << seed;
+    inspected += run.inspections.empty() ? 0 : 1;
+    if (run.end_reason == "confirmed") {
+      ++confirmed;
+      ASSERT_FALSE(run.inspections.empty());
+      EXPECT_TRUE(run.inspections.back().confirmed);
+    }
+  }
+  EXPECT_GT(inspected, 0);
+  EXPECT_GT(confirmed, 0);
 }
 
 TEST(Mission, ThePlannersTreeIsRepairedForTheGroundTheCameraSees) {

@@ -317,4 +317,13 @@ bool FootprintMap::seen(std::size_t column, std::size_t row) const {
   return seen_[index(column, row)] != 0;
 }
 
+bool FootprintMap::seen_at(const Eigen::Vector2d& point) const {
+  const Eigen::Vector2d cell = (point - origin_) / cell_size_;
+  if (!(cell.x() >= 0.0 && cell.y() >= 0.0 && cell.x() < static_cast<double>(columns_) &&
+        cell.y() < static_cast<double>(rows_))) {
+    return false;
+  }
+  return seen_[index(static_cast<std::size_t>(cell.x()), static_cast<std::size_t>(cell.y()))] != 0;
+}
+
 }  // namespace abt::sar

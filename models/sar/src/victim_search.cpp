@@ -383,12 +383,18 @@ Eigen::Vector2d VictimSearchModel::sample_victim(Rng& rng) const {
     return f.corners[0] + u * (f.corners[1] - f.corners[0]) + v * (f.corners[3] - f.corners[0]);
   }
   // Rejection from the bounding box; the map's constructor has checked that
-  // the polygon holds at least one cell, so this ends.
+  // the polygon holds at least one cell, so this ends. Ground the camera has
+  // seen holds the victim only if it was missed there: kept with the miss
+  // probability (never under the paper's model, unless all of it is seen).
+  const bool all_seen = problem_.seen->seen_cells() == problem_.seen->area_cells();
+  const double keep_seen = all_seen ? 1.0 : problem_.settings.miss_probability;
   constexpr int kTries = 1 << 20;
   for (int i = 0; i < kTries; ++i) {
     const Eigen::Vector2d p{uniform_real(rng, area_min_.x(), area_max_.x()),
                             uniform_real(rng, area_min_.y(), area_max_.y())};
-    if (angle_sum_contains(problem_.area, p)) return p;
+    if (!angle_sum_contains(problem_.area, p)) continue;
+    if (keep_seen < 1.0 && problem_.seen->seen_at(p) && !(uniform01(rng) < keep_seen)) continue;
+    return p;
   }
   detail::raise<ModelError>("VictimSearchModel: no victim position inside the area after " +
                             std::to_string(kTries) + " draws");

@@ -484,7 +484,19 @@ class FlightController::Loop {
       rec.observation = server_.observe(
           reported, planner_.model().obstacle_ahead(reported, action, sweep_done_));
       rec.frames = server_.frames();
-      const SearchObservation o = rec.observation;
+      SearchObservation o = rec.observation;
+      if (!inspection && set.offboard_inspections && o.detected) {
+        if (!near_inspected({o.victim_x, o.victim_y})) {
+          // Inspected as hybrid mode inspects a detection (offboard()).
+          rec.update = "inspection";
+          add_step(std::move(rec));
+          detected_at_ = Eigen::Vector2d(o.victim_x, o.victim_y);
+          return false;
+        }
+        // Where an inspection discarded a detection, another is no news.
+        o = SearchObservation{o.x, o.y, o.z};
+        o.obstacle_ahead = rec.observation.obstacle_ahead;
+      }
       if (o.detected && o.confidence >= set.threshold) {
         VictimReport report{elapsed(), {o.victim_x, o.victim_y}, o.confidence, rec.frames};
         if (observer_ != nullptr) observer_->on_report(report);
@@ -588,11 +600,25 @@ class FlightController::Loop {
         sweep_.push_back(guard_.apply(waypoint).setpoint.head<2>());
       }
     }
-    const auto max_steps = static_cast<std::size_t>(
-        std::ceil(scenario_.settings.max_time / scenario_.settings.time_step));
-    if (plan(prior, max_steps, false)) {
-      record_.run.end_reason = "confirmed";
-    } else if (record_.run.end_reason.empty() && !stop_.stop_requested()) {
+    const double step = scenario_.settings.time_step;
+    while (!ending()) {
+      const auto left = static_cast<std::size_t>(
+          std::ceil((scenario_.settings.max_time - elapsed()) / step - 1e-9));
+      if (left == 0) break;
+      if (plan(prior, left, false)) {
+        record_.run.end_reason = "confirmed";
+        return;
+      }
+      // A detection handed over (SearchSettings::offboard_inspections): the
+      // inspection, then the search again from here unless it confirmed.
+      if (!detected_at_ || !record_.run.end_reason.empty()) break;
+      inspect_detection(*std::exchange(detected_at_, std::nullopt));
+      if (record_.run.inspections.back().confirmed) {
+        record_.run.end_reason = "confirmed";
+        return;
+      }
+    }
+    if (record_.run.end_reason.empty() && !stop_.stop_requested()) {
       record_.run.end_reason =
           elapsed() >= scenario_.settings.max_time - 1e-6 ? "t_max" : "planner steps spent";
     }
@@ -726,6 +752,8 @@ class FlightController::Loop {
   /// planner start, and how much of it the sweeps since then have flown (m).
   std::vector<Eigen::Vector2d> sweep_;
   double sweep_done_ = 0.0;
+  /// Offboard: the detection the last planner start handed to an inspection.
+  std::optional<Eigen::Vector2d> detected_at_;
   ControllerRecord record_;
   std::future<void> busy_;
   std::optional<Eigen::Vector3d> pose_now_;

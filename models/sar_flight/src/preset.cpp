@@ -43,6 +43,7 @@ SearchSettings preset_settings(const Scenario& scenario, const DetectorProfile& 
   k.confirmation = std::max(k.confirmation, 2.0 * std::abs(k.detection) * horizon);
   out.sweep_step = scenario.survey.speed * out.time_step;
   out.confidence_in_view = true;
+  out.offboard_inspections = true;
   out.miss_probability = detector.miss_probability;
   return out;
 }

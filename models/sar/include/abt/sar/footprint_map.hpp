@@ -60,6 +60,8 @@ class FootprintMap {
   /// abt::InvalidArgument outside the grid.
   [[nodiscard]] bool in_area(std::size_t column, std::size_t row) const;
   [[nodiscard]] bool seen(std::size_t column, std::size_t row) const;
+  /// Whether the cell holding `point` has been seen; false off the grid.
+  [[nodiscard]] bool seen_at(const Eigen::Vector2d& point) const;
 
  private:
   /// Calls visit(row, first_column, last_column) for every row of cells whose

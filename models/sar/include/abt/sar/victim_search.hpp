@@ -167,6 +167,12 @@ struct SearchSettings {
   /// measured by those frames, not diluted by the two thirds that never
   /// looked at it.
   bool confidence_in_view = false;
+  /// Offboard mode (the mission layer's, not the model's): a detection is
+  /// inspected as hybrid mode inspects one (a planner started on the
+  /// footprint around it, which may discard it), and the search resumes
+  /// after a discarded one; a later detection near it is no news. false (the
+  /// paper's): the offboard planner alone follows every detection up.
+  bool offboard_inspections = false;
   RewardConstants reward;
 
   /// Throws abt::InvalidArgument naming the field after `where` for any
@@ -186,7 +192,9 @@ struct SearchSettings {
 /// The initial belief over the victim.
 struct VictimPrior {
   enum class Kind : std::uint8_t {
-    area,       ///< uniform over the survey polygon (offboard mode)
+    area,       ///< uniform over the survey polygon where the camera has not looked
+                ///< (offboard mode); ground the seen map marks counts with the
+                ///< miss probability (not at all under the paper's model)
     footprint,  ///< uniform over one camera footprint (hybrid mode's inspection)
   };
   Kind kind = Kind::area;
@@ -223,7 +231,8 @@ struct ObstacleFound {
 
 /// A model change: ground the camera has seen. The cells of `footprint` are
 /// marked on the seen map (`FootprintMap::mark_seen`), which changes eps in
-/// the reward and, once the map covers the whole area, ends every episode.
+/// the reward and, once the map covers the whole area, ends every episode
+/// (when the model misses nothing).
 /// `VictimSearchModel::footprint_at` or `project_footprint` make one; it must
 /// cover at least one cell of the area.
 struct GroundSeen {
