@@ -159,8 +159,9 @@ struct StepRecord {
   std::size_t episodes = 0;
   std::size_t particles = 0;  ///< root particles after the update
   /// The update's status (abt::to_string(UpdateStatus)); also "late" (the
-  /// planner missed a hard deadline) or "skipped: <fault>" (the step taught
-  /// nothing).
+  /// planner missed a hard deadline), "skipped: <fault>" (the step taught
+  /// nothing) or "inspection" (offboard: the detection went to an inspection,
+  /// SearchSettings::offboard_inspections).
   std::string update;
 };
 
