@@ -896,12 +896,12 @@ std::vector<VictimSearchModel::State> VictimSearchModel::generate_particles(
   out.reserve(count);
   constexpr int kTries = 64;
   for (std::size_t i = 0; i < count; ++i) {
-    State base = previous.empty() ? sample_initial_state(rng)
-                                  : previous[uniform_index(rng, previous.size())];
-    const Eigen::Vector3d from{base.x, base.y, base.z};
-    const bool sweep = a == Move::sweep && !sweep_length_.empty();
+    const State base = previous.empty() ? sample_initial_state(rng)
+                                        : previous[uniform_index(rng, previous.size())];
     State s = base;
     s.steps = base.steps + 1;
+    const Eigen::Vector3d from{base.x, base.y, base.z};
+    const bool sweep = a == Move::sweep && !sweep_length_.empty();
     s.out_of_region = !sweep && !setpoint(from, a).allFinite();
     if (sweep) s.sweep_at = sweep_move(from, base.sweep_at).sweep_at;
     s.x = o.x + set.position_noise * standard_normal(rng);

@@ -330,8 +330,10 @@ class VictimSearchModel {
   [[nodiscard]] double observation_likelihood(const State& next, Move a,
                                               const Observation& o) const;
   /// States that agree with `o`: the UAV at the reported position, and the
-  /// victim at the reported estimate (a detection) or drawn from the prior
-  /// outside what the camera saw on the way (no detection), or absent.
+  /// victim at the reported estimate (a detection); without a detection, the
+  /// victim of a state of `previous` where the camera did not look on the
+  /// way (where it did, kept with the miss probability), or absent; drawn
+  /// from the prior only when `previous` is empty.
   [[nodiscard]] std::vector<State> generate_particles(std::span<const State> previous, Move a,
                                                       const Observation& o, std::size_t count,
                                                       Rng& rng) const;
