@@ -81,10 +81,8 @@ std::size_t replenish_weighted(Search<Model>& s,
                                std::size_t wanted, bool thin) {
   std::vector<typename Model::State> candidates;
   std::vector<double> weights;
-  std::vector<double> cumulative;
   candidates.reserve(wanted);
   weights.reserve(wanted);
-  cumulative.reserve(wanted);
   double total = 0.0;
   double largest = 0.0;
   for (std::size_t i = 0; i < wanted; ++i) {
@@ -101,7 +99,6 @@ std::size_t replenish_weighted(Search<Model>& s,
     largest = std::max(largest, w);
     weights.push_back(w);
     candidates.push_back(std::move(st.next_state));
-    cumulative.push_back(total);
   }
   if (total <= 0.0) return 0;
   std::size_t count = wanted;
@@ -119,8 +116,9 @@ std::size_t replenish_weighted(Search<Model>& s,
   const double stride = total / static_cast<double>(count);
   double target = uniform01(s.rng) * stride;
   std::size_t j = 0;
+  double reached = weights[0];  // the weights up to candidate j, summed as total was
   for (std::size_t i = 0; i < count; ++i, target += stride) {
-    while (j + 1 < cumulative.size() && cumulative[j] < target) ++j;
+    while (j + 1 < weights.size() && reached < target) reached += weights[++j];
     s.tree.add_particle(candidates[j]);
   }
   return count;

@@ -219,16 +219,20 @@ template <class Visit>
   }
 }
 
-std::size_t FootprintMap::centre_cell(const Footprint& footprint) const {
-  const Eigen::Vector2d offset = (footprint.centre() - origin_) * inverse_cell_size_;
+std::size_t FootprintMap::cell_at(const Eigen::Vector2d& point) const {
+  const Eigen::Vector2d offset = (point - origin_) * inverse_cell_size_;
   const double column = std::floor(offset.x());
   const double row = std::floor(offset.y());
   if (!(column >= 0.0 && column < static_cast<double>(columns_) && row >= 0.0 &&
         row < static_cast<double>(rows_))) {
     return kNoCell;
   }
-  const std::size_t i = index(static_cast<std::size_t>(column), static_cast<std::size_t>(row));
-  return in_area_[i] != 0 ? i : kNoCell;
+  return index(static_cast<std::size_t>(column), static_cast<std::size_t>(row));
+}
+
+std::size_t FootprintMap::centre_cell(const Footprint& footprint) const {
+  const std::size_t i = cell_at(footprint.centre());
+  return i != kNoCell && in_area_[i] != 0 ? i : kNoCell;
 }
 
 double FootprintMap::overlap(const Footprint& footprint) const {
@@ -318,12 +322,8 @@ bool FootprintMap::seen(std::size_t column, std::size_t row) const {
 }
 
 bool FootprintMap::seen_at(const Eigen::Vector2d& point) const {
-  const Eigen::Vector2d cell = (point - origin_) / cell_size_;
-  if (!(cell.x() >= 0.0 && cell.y() >= 0.0 && cell.x() < static_cast<double>(columns_) &&
-        cell.y() < static_cast<double>(rows_))) {
-    return false;
-  }
-  return seen_[index(static_cast<std::size_t>(cell.x()), static_cast<std::size_t>(cell.y()))] != 0;
+  const std::size_t i = cell_at(point);
+  return i != kNoCell && seen_[i] != 0;
 }
 
 }  // namespace abt::sar

@@ -71,6 +71,8 @@ class FootprintMap {
 
   template <class Visit>
   void scan(const Footprint& footprint, Visit&& visit) const;
+  /// The index of the grid cell holding `point`, or kNoCell off the grid.
+  [[nodiscard]] std::size_t cell_at(const Eigen::Vector2d& point) const;
   /// The index of the area cell under the footprint's centre, or kNoCell: the
   /// stand-in for a footprint that covers no area cell's centre.
   [[nodiscard]] std::size_t centre_cell(const Footprint& footprint) const;
