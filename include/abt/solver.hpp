@@ -109,6 +109,12 @@ struct SolverOptions {
   /// Rejection-sampling attempts allowed per missing particle in update().
   std::size_t replenish_attempts_per_particle = 100;
   std::uint64_t seed = 0;
+  /// Common random numbers at the root: the k-th episode of every root action
+  /// starts from the same particle (one random order of the root's
+  /// particles) and draws the same random numbers (a stream seeded from k),
+  /// so that the actions' means differ by what the actions do more than by
+  /// the particles they happened to draw (docs/MODELS.md).
+  bool paired_root = false;
 };
 
 enum class ImproveStatus {
@@ -284,6 +290,7 @@ class Solver {
       tree().reroot(child);
     }
     search_.at_initial_belief = false;
+    search_.root_changed();
 
     const std::size_t before = tree().histories.size();
     if (before < options_.min_particles) {
@@ -365,6 +372,7 @@ class Solver {
       return f;
     };
     detail::Repair repair(search_, previous, flags_of, result);
+    search_.root_changed();
     try {
       repair.run(how);
     } catch (...) {
@@ -443,7 +451,7 @@ class Solver {
     bool heuristic_leaves = false;
     if constexpr (HasHeuristic<Model>) heuristic_leaves = options_.leaf != LeafValuation::rollout;
     return {options_.exploration, limit, options_.rollout_depth, options_.initial_particles,
-            heuristic_leaves};
+            heuristic_leaves, options_.paired_root};
   }
 
   SolverOptions options_;

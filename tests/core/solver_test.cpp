@@ -281,6 +281,77 @@ TEST(Determinism, SameSeedSameTreeAndActions) {
   EXPECT_NE(run(21), run(22));
 }
 
+// The mean returns of Lottery's cashing actions after 1 + 499 episodes, round
+// robin (an exploration constant that drowns the means): 100 each. The action
+// of the first episode, which expands the root before any pairing, is left
+// out. With `after_update`, at the belief after a wait that no episode took
+// (a new root, its particles rejection-sampled).
+std::vector<double> lottery_means(bool paired, std::uint64_t seed, bool after_update) {
+  SolverOptions o = seeded(seed);
+  o.exploration = 1e9;
+  o.paired_root = paired;
+  Solver<abt::testing::Lottery> solver(abt::testing::Lottery{}, o);
+  if (after_update) {
+    const abt::UpdateResult update = solver.update(4, 0);
+    EXPECT_EQ(update.status, abt::UpdateStatus::unseen_observation);
+    EXPECT_EQ(update.particles, 1000u);
+  }
+  solver.improve(Budget::episodes(1));
+  const auto first = solver.best_action();
+  solver.improve(Budget::episodes(499));
+  abt::detail::check_consistency(solver);
+  std::vector<double> means;
+  for (const auto& a : solver.root_actions()) {
+    EXPECT_EQ(a.visits, 100u);
+    if (a.action != 4 && a.action != first) means.push_back(a.mean_return);
+  }
+  return means;
+}
+
+TEST(PairedRoot, EveryRootActionDrawsTheSameParticlesAndRandomNumbers) {
+  for (const bool after_update : {false, true}) {
+    const std::vector<double> paired = lottery_means(true, 5, after_update);
+    ASSERT_GE(paired.size(), 3u);
+    for (double mean : paired) EXPECT_EQ(mean, paired[0]);
+    const std::vector<double> independent = lottery_means(false, 5, after_update);
+    ASSERT_GE(independent.size(), 3u);
+    EXPECT_NE(independent[0], independent[1]);
+  }
+}
+
+TEST(PairedRoot, SameSeedSameTreeAndActions) {
+  auto run = [](std::uint64_t seed) {
+    SolverOptions o = seeded(seed);
+    o.paired_root = true;
+    Solver<Coin> solver(Coin{}, o);
+    std::vector<std::size_t> trace;
+    for (int obs : {1, 1, 0}) {
+      solver.improve(Budget::episodes(1500));
+      abt::detail::check_consistency(solver);
+      for (const auto& a : solver.root_actions()) trace.push_back(a.visits);
+      trace.push_back(solver.stats().history_entries);
+      solver.update(0, obs);
+    }
+    return trace;
+  };
+  EXPECT_EQ(run(21), run(21));
+  EXPECT_NE(run(21), run(22));
+}
+
+TEST(PairedRoot, StillFindsTheBestAction) {
+  SolverOptions o = seeded(9);
+  o.exploration = 30.0;  // the reward span
+  o.paired_root = true;
+  Solver<Coin> solver(Coin{}, o);
+  solver.improve(Budget::episodes(3000));
+  EXPECT_EQ(solver.best_action(), 0);  // peek while unsure
+  for (int obs : {1, 1}) {
+    solver.update(0, obs);
+    solver.improve(Budget::episodes(3000));
+  }
+  EXPECT_EQ(solver.best_action(), 2);  // two peeks said 1: guess 1
+}
+
 TEST(Budget, RunsExactlyTheEpisodesAsked) {
   Solver<Coin> solver(Coin{}, seeded(15));
   const auto result = solver.improve(Budget::episodes(37));

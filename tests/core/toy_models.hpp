@@ -121,6 +121,28 @@ struct Dial {
   }
 };
 
+/// A ticket 0..999, drawn uniformly. Actions 0 to 3 cash it and end the
+/// episode, paying the ticket plus a uniform draw in [0, 1): each is worth
+/// the same, and its return tells which particle the episode started from
+/// and which random number it drew. Action 4 waits (reward 0, observation 0).
+struct Lottery {
+  using State = int;
+  using Action = int;
+  using Observation = int;
+
+  double discount() const { return 0.95; }
+  State sample_initial_state(Rng& rng) const { return static_cast<int>(uniform_index(rng, 1000)); }
+  bool is_terminal(const State& s) const { return s < 0; }
+  std::span<const Action> actions(const State&) const {
+    static constexpr std::array<Action, 5> kActions{0, 1, 2, 3, 4};
+    return kActions;
+  }
+  Step<State, Observation> step(const State& s, const Action& a, Rng& rng) const {
+    if (a == 4) return {s, 0, 0.0, false};
+    return {-1, 0, static_cast<double>(s) + uniform01(rng), true};
+  }
+};
+
 /// A corridor whose every step observes a fair coin flip, unrelated to the
 /// state: each update keeps only the branch of the flip that was seen.
 struct FlipCorridor : Corridor {

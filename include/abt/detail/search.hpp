@@ -8,7 +8,13 @@
 /// with the model's heuristic or a rollout; its discounted returns are then
 /// added to the action nodes it passed (mean backup). The episode loop makes no
 /// virtual call and allocates only when a vector grows. Everything random comes
-/// from the one `rng`, so the same seed and the same calls give the same tree.
+/// from the one `rng` (a paired episode's stream is seeded from it), so the
+/// same seed and the same calls give the same tree.
+///
+/// With `paired_root` (common random numbers at the root) an episode picks
+/// its root action first, by UCB1, and then the particle: the k-th paired
+/// episode of every root action starts from the k-th particle of one random
+/// order of the root's particles, with a random stream seeded from k.
 ///
 /// `Search` holds that state in public members: the solver's parts
 /// (`abt::Solver` in abt/solver.hpp, replenishment, repair) share it, and the
@@ -18,9 +24,11 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <ranges>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "abt/detail/belief_tree.hpp"
 #include "abt/detail/format.hpp"
@@ -37,6 +45,7 @@ struct EpisodeSettings {
   std::size_t rollout_depth = 90;
   std::size_t initial_particles = 1000;
   bool heuristic_leaves = false;  ///< leaves take the model's heuristic, not a rollout
+  bool paired_root = false;       ///< root actions draw their particles in one shared order
 };
 
 template <class Model>
@@ -64,6 +73,7 @@ struct Search {
   /// Forgets the tree and starts again from the initial belief.
   void reset() {
     tree.clear();
+    root_changed();
     at_initial_belief = true;
     for (std::size_t i = 0; i < settings.initial_particles; ++i) {
       tree.add_particle(model.sample_initial_state(rng));
@@ -102,9 +112,27 @@ struct Search {
   /// value it, and back the discounted returns up the episode. `start`: the
   /// state to start from; null, one sampled from the root.
   void run_episode(const State* start = nullptr) {
-    State s = start != nullptr    ? *start
-              : at_initial_belief ? model.sample_initial_state(rng)
-                                  : sample_root_state();
+    // With paired_root, the root's action comes first and the particle after
+    // it: the k-th episode of every root action starts from the same particle.
+    const std::uint32_t paired = start == nullptr ? paired_root_action() : kNone;
+    State s = start != nullptr     ? *start
+              : paired != kNone    ? paired_root_state(paired)
+              : at_initial_belief  ? model.sample_initial_state(rng)
+                                   : sample_root_state();
+    // A paired episode also draws its randomness from a stream of its own,
+    // the same for the k-th episode of every root action.
+    std::optional<Rng> shared;
+    if (paired != kNone) {
+      shared.emplace(derive_seed(root_salt, paired_index(paired)));
+      std::swap(rng, *shared);
+    }
+    struct Restore {
+      std::optional<Rng>& shared;
+      Rng& rng;
+      ~Restore() {
+        if (shared) std::swap(rng, *shared);
+      }
+    } restore{shared, rng};
     const std::uint32_t first = Tree::index(tree.entries.size());
     tree.histories.push_back(first);
     tree.push_entry(s, kRoot);
@@ -113,7 +141,7 @@ struct Search {
     for (std::size_t depth = 0;; ++depth) {
       if (depth >= settings.depth_limit || model.is_terminal(s)) break;
       if (tree.beliefs[b].first_action == kNone) expand(b, s);
-      const std::uint32_t an = select_action(b);
+      const std::uint32_t an = depth == 0 && paired != kNone ? paired : select_action(b);
       auto st = model.step(s, tree.actions[an], rng);
       ++model_steps;
       check_reward(st.reward);
@@ -153,8 +181,56 @@ struct Search {
     return rollout(s, depth);
   }
 
+  /// Forgets the shared order of the root's particles (the root's particles
+  /// changed: a new root, replenished or repaired histories).
+  void root_changed() { root_order.clear(); }
+
  private:
+  /// The particles' order that paired_root draws from: a random permutation
+  /// of the root's histories as they were at the first paired draw.
+  std::vector<std::uint32_t> root_order;
+  std::uint64_t root_salt = 0;  ///< seeds the paired episodes' streams
+  /// The root actions' visits at the first paired draw (a kept subtree's),
+  /// which the pairing counts from.
+  std::vector<std::uint32_t> root_base;
+
   State sample_root_state() { return tree.root_state(uniform_index(rng, tree.histories.size())); }
+
+  /// The root action of a paired episode, or kNone where there is none to
+  /// pair: paired_root is off, or the root has no particles or no action
+  /// nodes yet.
+  std::uint32_t paired_root_action() {
+    if (!settings.paired_root || tree.histories.empty() ||
+        tree.beliefs[kRoot].first_action == kNone) {
+      return kNone;
+    }
+    return select_action(kRoot);
+  }
+
+  /// The particle of root action `an`'s next episode: the next in the
+  /// shared order after the paired episodes that action has had.
+  State paired_root_state(std::uint32_t an) {
+    const std::size_t n = tree.histories.size();
+    if (root_order.empty() || root_order.size() > n) {
+      root_order.resize(n);
+      for (std::size_t i = 0; i < n; ++i) root_order[i] = static_cast<std::uint32_t>(i);
+      for (std::size_t i = n; i > 1; --i) {
+        std::swap(root_order[i - 1], root_order[uniform_index(rng, i)]);
+      }
+      root_salt = rng();
+      const auto& root = tree.beliefs[kRoot];
+      root_base.resize(root.n_actions);
+      for (std::uint32_t i = 0; i < root.n_actions; ++i) {
+        root_base[i] = tree.action_nodes[root.first_action + i].visits;
+      }
+    }
+    return tree.root_state(root_order[paired_index(an) % root_order.size()]);
+  }
+
+  /// How many paired episodes root action `an` has had.
+  std::size_t paired_index(std::uint32_t an) const {
+    return tree.action_nodes[an].visits - root_base[an - tree.beliefs[kRoot].first_action];
+  }
 
   /// Gives belief `b` its action nodes, from the legal actions of `s`.
   void expand(std::uint32_t b, const State& s) {
