@@ -91,8 +91,9 @@ DetectorProfile detector_for(const Options& o, Scenario& scenario) {
 MissionSettings mission_settings(const Options& o, Scenario& scenario) {
   MissionSettings s;
   s.detector = detector_for(o, scenario);
-  scenario.settings =
-      preset_settings(scenario, s.detector, parse_planner_preset(o.preset, "--preset"));
+  const PlannerPreset preset = parse_planner_preset(o.preset, "--preset");
+  scenario.settings = preset_settings(scenario, s.detector, preset);
+  s.planner = preset_budget(s.planner, preset);
   if (o.threshold) {
     if (!(*o.threshold > scenario.settings.zeta_min && *o.threshold <= 1.0)) {
       throw UsageError("--threshold " + abt::support::format_number(*o.threshold) +

@@ -44,7 +44,7 @@ TEST(OnboardConfig, ReadsEveryKeyAndKeepsTheDefaultsOfTheRest) {
 mode: offboard
 detector: thermal
 seed: 42
-planner: {boot_episodes: 1000, step_episodes: 150, particles: 200}
+planner: {boot_episodes: 1000, step_episodes: 150, particles: 200, paired_root: false}
 hybrid: {max_inspection_steps: 12, end_at_confirmation: true}
 onboard: {step_deadline_ms: 800, tick: 0.05, max_pose_age: 0.3, guard_margin: 1.0}
 )",
@@ -56,6 +56,8 @@ onboard: {step_deadline_ms: 800, tick: 0.05, max_pose_age: 0.3, guard_margin: 1.
   EXPECT_EQ(c.seed, 42U);
   EXPECT_EQ(c.settings.flight.planner.step_episodes, 150U);
   EXPECT_EQ(c.settings.flight.planner.max_depth, abt::sar::PlannerBudget{}.max_depth);
+  EXPECT_FALSE(c.settings.flight.planner.paired_root);
+  EXPECT_TRUE(abt::sar::PlannerBudget{}.paired_root);
   EXPECT_EQ(c.settings.flight.max_inspection_steps, 12U);
   EXPECT_TRUE(c.settings.flight.end_at_confirmation);
   EXPECT_FALSE(abt::sar::FlightSettings{}.end_at_confirmation);
@@ -64,6 +66,22 @@ onboard: {step_deadline_ms: 800, tick: 0.05, max_pose_age: 0.3, guard_margin: 1.
   EXPECT_DOUBLE_EQ(c.settings.guard_margin, 1.0);
   EXPECT_DOUBLE_EQ(c.settings.max_hold, ControllerSettings{}.max_hold);
   EXPECT_EQ(c.scenario.source, "<built-in>");
+}
+
+TEST(OnboardConfig, ThePaperPresetDrawsEveryEpisodesParticleAfresh) {
+  // The root's pairing of episodes (PlannerBudget::paired_root) is part of
+  // the revised preset; under the paper's it is off unless the file says.
+  const auto paired = [](const char* yaml) {
+    return abt::sar::parse_onboard_config(yaml, "test.yaml").settings.flight.planner.paired_root;
+  };
+  EXPECT_TRUE(paired("mode: offboard\n"));
+  EXPECT_TRUE(paired("preset: revised\n"));
+  EXPECT_FALSE(paired("preset: paper\n"));
+  EXPECT_TRUE(paired("preset: paper\nplanner: {paired_root: true}\n"));
+  EXPECT_EQ(error_of([] {
+              (void)abt::sar::parse_onboard_config("planner: {paired_root: 2}\n", "node.yaml");
+            }),
+            "node.yaml:1:24: planner.paired_root: must be true or false, got '2'");
 }
 
 TEST(OnboardConfig, ErrorsNameTheFileLineAndKey) {

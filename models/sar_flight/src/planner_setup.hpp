@@ -26,6 +26,7 @@ inline SolverOptions planner_options(const sar::PlannerBudget& budget, std::uint
   options.initial_particles = budget.particles;
   options.replenish_attempts_per_particle = 10;
   options.seed = seed;
+  options.paired_root = budget.paired_root;
   return options;
 }
 

@@ -48,4 +48,9 @@ SearchSettings preset_settings(const Scenario& scenario, const DetectorProfile& 
   return out;
 }
 
+PlannerBudget preset_budget(PlannerBudget budget, PlannerPreset preset) {
+  budget.paired_root = preset == PlannerPreset::revised;
+  return budget;
+}
+
 }  // namespace abt::sar

@@ -56,6 +56,11 @@ struct PlannerBudget {
   double exploration = 150.0;    ///< UCB constant
   std::size_t particles = 1000;  ///< initial and minimum particles
   std::size_t max_depth = 40;    ///< planning horizon (steps)
+  /// Common random numbers at the root (abt::SolverOptions::paired_root):
+  /// every action's k-th episode starts from the same particle with the same
+  /// random draws, so that a detour off the sweep is not chosen for the
+  /// particles it happened to draw (docs/SAR.md, "Paired root episodes").
+  bool paired_root = true;
 };
 
 /// The settings of a flight mode, the same for the simulator and onboard.

@@ -6,7 +6,7 @@
 /// - `paper`: the planner's settings exactly as the scenario gives them (the
 ///   shipped field trial gives Sandino et al.'s Tab. initial_conds and
 ///   reward_vars), so that the paper's tables can be reproduced;
-/// - `revised` (the default): the same, with five changes:
+/// - `revised` (the default): the same, with seven changes:
 ///   - the confirmation threshold zeta is the detector's own
 ///     (`DetectorProfile::confirmation_threshold`): the share of a step's
 ///     frames that its payload delivers over a victim in view in the
@@ -29,12 +29,19 @@
 ///   - the planner's model misses a victim under the camera with the
 ///     detector's own chance (`DetectorProfile::miss_probability`), so that
 ///     one step without a detection does not rule out every place the
-///     camera saw.
+///     camera saw;
+///   - offboard mode hands a detection to an inspection as hybrid mode does
+///     (`offboard_inspections`) and searches on after a discarded one;
+///   - the solver pairs its root episodes (`PlannerBudget::paired_root`,
+///     set by preset_budget below): every action's k-th episode starts from
+///     the same particle with the same random draws, so that a detour off
+///     the sweep is not chosen for the particles it happened to draw.
 
 #include <cstdint>
 #include <string_view>
 
 #include "abt/sar/flight/detection.hpp"
+#include "abt/sar/flight/flight.hpp"
 #include "abt/sar/flight/scenario.hpp"
 #include "abt/sar/victim_search.hpp"
 
@@ -55,5 +62,10 @@ enum class PlannerPreset : std::uint8_t { paper, revised };
 /// not above the planner's zeta_min.
 [[nodiscard]] SearchSettings preset_settings(const Scenario& scenario,
                                              const DetectorProfile& detector, PlannerPreset preset);
+
+/// `budget` with the solver's side of `preset`: paired root episodes under
+/// the revised preset, none under the paper's (whose solver drew every
+/// episode's particle afresh).
+[[nodiscard]] PlannerBudget preset_budget(PlannerBudget budget, PlannerPreset preset);
 
 }  // namespace abt::sar
