@@ -24,7 +24,6 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
-#include <optional>
 #include <ranges>
 #include <string>
 #include <utility>
@@ -35,6 +34,14 @@
 #include "abt/errors.hpp"
 #include "abt/model.hpp"
 #include "abt/random.hpp"
+
+// A function of the episode loop that must stay inlined there although it has
+// another caller (GCC and Clang; elsewhere a plain inline).
+#if defined(__GNUC__) || defined(__clang__)
+#define ABT_ALWAYS_INLINE [[gnu::always_inline]] inline
+#else
+#define ABT_ALWAYS_INLINE inline
+#endif
 
 namespace abt::detail {
 
@@ -112,27 +119,32 @@ struct Search {
   /// value it, and back the discounted returns up the episode. `start`: the
   /// state to start from; null, one sampled from the root.
   void run_episode(const State* start = nullptr) {
-    // With paired_root, the root's action comes first and the particle after
-    // it: the k-th episode of every root action starts from the same particle.
-    const std::uint32_t paired = start == nullptr ? paired_root_action() : kNone;
-    State s = start != nullptr     ? *start
-              : paired != kNone    ? paired_root_state(paired)
-              : at_initial_belief  ? model.sample_initial_state(rng)
-                                   : sample_root_state();
-    // A paired episode also draws its randomness from a stream of its own,
-    // the same for the k-th episode of every root action.
-    std::optional<Rng> shared;
-    if (paired != kNone) {
-      shared.emplace(derive_seed(root_salt, paired_index(paired)));
-      std::swap(rng, *shared);
+    // Paired (paired_root, at an expanded root): the root's action comes
+    // first and the particle after it, and the episode draws its randomness
+    // from a stream of its own.
+    if (start == nullptr && settings.paired_root && !tree.histories.empty() &&
+        tree.beliefs[kRoot].first_action != kNone) [[unlikely]] {
+      const std::uint32_t an = select_action(kRoot);
+      const State s = paired_root_state(an);
+      Rng stream(derive_seed(root_salt, paired_index(an)));
+      std::swap(rng, stream);
+      struct Restore {
+        Rng& a;
+        Rng& b;
+        ~Restore() { std::swap(a, b); }
+      } restore{rng, stream};
+      descend(s, an);
+      return;
     }
-    struct Restore {
-      std::optional<Rng>& shared;
-      Rng& rng;
-      ~Restore() {
-        if (shared) std::swap(rng, *shared);
-      }
-    } restore{shared, rng};
+    descend(start != nullptr    ? *start
+            : at_initial_belief ? model.sample_initial_state(rng)
+                                : sample_root_state(),
+            kNone);
+  }
+
+  /// The episode from root state `s`; `root_action`: the root's action node
+  /// to take first (kNone: by UCB1, as at every other node).
+  void descend(State s, std::uint32_t root_action) {
     const std::uint32_t first = Tree::index(tree.entries.size());
     tree.histories.push_back(first);
     tree.push_entry(s, kRoot);
@@ -141,7 +153,7 @@ struct Search {
     for (std::size_t depth = 0;; ++depth) {
       if (depth >= settings.depth_limit || model.is_terminal(s)) break;
       if (tree.beliefs[b].first_action == kNone) expand(b, s);
-      const std::uint32_t an = depth == 0 && paired != kNone ? paired : select_action(b);
+      const std::uint32_t an = depth == 0 && root_action != kNone ? root_action : select_action(b);
       auto st = model.step(s, tree.actions[an], rng);
       ++model_steps;
       check_reward(st.reward);
@@ -196,17 +208,6 @@ struct Search {
 
   State sample_root_state() { return tree.root_state(uniform_index(rng, tree.histories.size())); }
 
-  /// The root action of a paired episode, or kNone where there is none to
-  /// pair: paired_root is off, or the root has no particles or no action
-  /// nodes yet.
-  std::uint32_t paired_root_action() {
-    if (!settings.paired_root || tree.histories.empty() ||
-        tree.beliefs[kRoot].first_action == kNone) {
-      return kNone;
-    }
-    return select_action(kRoot);
-  }
-
   /// The particle of root action `an`'s next episode: the next in the
   /// shared order after the paired episodes that action has had.
   State paired_root_state(std::uint32_t an) {
@@ -246,7 +247,8 @@ struct Search {
   }
 
   /// UCB1 with untried actions first, chosen uniformly among the untried.
-  std::uint32_t select_action(std::uint32_t b) {
+  /// Inlined into the episode loop (it has a second caller, the paired root).
+  ABT_ALWAYS_INLINE std::uint32_t select_action(std::uint32_t b) {
     const auto& node = tree.beliefs[b];
     const std::uint32_t first = node.first_action;
     if (node.n_tried < node.n_actions) {
