@@ -61,6 +61,9 @@ add_executable(abt-micro micro/micro.cpp)
 target_link_libraries(abt-micro PRIVATE
   abt_bench_problems abt::classic benchmark::benchmark abt_warnings abt_sanitize)
 
+add_executable(abt-instructions micro/instructions.cpp)
+target_link_libraries(abt-instructions PRIVATE abt::classic abt_warnings abt_sanitize)
+
 # The SAR model's parts and its step, when abt::sar is built.
 if(TARGET abt::sar)
   add_executable(abt-sar-micro
