@@ -265,20 +265,24 @@ TEST(Update, MemoryDoesNotGrowStepOverStep) {
   EXPECT_LE(late, early * 3 / 2);
 }
 
+// The root actions' visits and the history entries of a Coin solver with
+// `options` over three steps (its bookkeeping checked at each).
+std::vector<std::size_t> coin_trace(const SolverOptions& options) {
+  Solver<Coin> solver(Coin{}, options);
+  std::vector<std::size_t> trace;
+  for (int obs : {1, 1, 0}) {
+    solver.improve(Budget::episodes(1500));
+    abt::detail::check_consistency(solver);
+    for (const auto& a : solver.root_actions()) trace.push_back(a.visits);
+    trace.push_back(solver.stats().history_entries);
+    solver.update(0, obs);
+  }
+  return trace;
+}
+
 TEST(Determinism, SameSeedSameTreeAndActions) {
-  auto run = [](std::uint64_t seed) {
-    Solver<Coin> solver(Coin{}, seeded(seed));
-    std::vector<std::size_t> trace;
-    for (int obs : {1, 1, 0}) {
-      solver.improve(Budget::episodes(1500));
-      for (const auto& a : solver.root_actions()) trace.push_back(a.visits);
-      trace.push_back(solver.stats().history_entries);
-      solver.update(0, obs);
-    }
-    return trace;
-  };
-  EXPECT_EQ(run(21), run(21));
-  EXPECT_NE(run(21), run(22));
+  EXPECT_EQ(coin_trace(seeded(21)), coin_trace(seeded(21)));
+  EXPECT_NE(coin_trace(seeded(21)), coin_trace(seeded(22)));
 }
 
 // The mean returns of Lottery's cashing actions after 1 + 499 episodes, round
@@ -320,22 +324,14 @@ TEST(PairedRoot, EveryRootActionDrawsTheSameParticlesAndRandomNumbers) {
 }
 
 TEST(PairedRoot, SameSeedSameTreeAndActions) {
-  auto run = [](std::uint64_t seed) {
+  const auto paired = [](std::uint64_t seed) {
     SolverOptions o = seeded(seed);
     o.paired_root = true;
-    Solver<Coin> solver(Coin{}, o);
-    std::vector<std::size_t> trace;
-    for (int obs : {1, 1, 0}) {
-      solver.improve(Budget::episodes(1500));
-      abt::detail::check_consistency(solver);
-      for (const auto& a : solver.root_actions()) trace.push_back(a.visits);
-      trace.push_back(solver.stats().history_entries);
-      solver.update(0, obs);
-    }
-    return trace;
+    return o;
   };
-  EXPECT_EQ(run(21), run(21));
-  EXPECT_NE(run(21), run(22));
+  EXPECT_EQ(coin_trace(paired(21)), coin_trace(paired(21)));
+  EXPECT_NE(coin_trace(paired(21)), coin_trace(paired(22)));
+  EXPECT_NE(coin_trace(paired(21)), coin_trace(seeded(21)));
 }
 
 TEST(PairedRoot, StillFindsTheBestAction) {
