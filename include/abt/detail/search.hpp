@@ -36,7 +36,8 @@
 #include "abt/random.hpp"
 
 // A function of the episode loop that must stay inlined there although it has
-// another caller (GCC and Clang; elsewhere a plain inline).
+// another caller (GCC and Clang; elsewhere a plain inline). Undefined at the
+// end of this header.
 #if defined(__GNUC__) || defined(__clang__)
 #define ABT_ALWAYS_INLINE [[gnu::always_inline]] inline
 #else
@@ -301,3 +302,5 @@ struct Search {
 };
 
 }  // namespace abt::detail
+
+#undef ABT_ALWAYS_INLINE
