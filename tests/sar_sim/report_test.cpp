@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <limits>
 #include <map>
+#include <set>
 #include <optional>
 #include <ostream>
 #include <sstream>
@@ -1040,6 +1041,24 @@ double pixels_per_unit(const std::map<double, double>& ticks) {
   EXPECT_TRUE(ticks.contains(0.0));
   if (ticks.size() < 2 || !ticks.contains(0.0)) return kNan;
   return (ticks.at(0.0) - ticks.rbegin()->second) / ticks.rbegin()->first;
+}
+
+TEST(ReportSvg, SummaryLabelsAShareOfNoWholePercentWithItsTenth) {
+  // One false positive in 200 runs is 0.5 %: labelled so, not rounded to 0.
+  const std::vector<EvaluationCell> cells = {
+      timed(FlightMode::offboard, "random", 200, 1.0, 0.0, 200, 119.2, 5.0),
+      timed(FlightMode::hybrid, "random", 200, 0.99, 0.005, 198, 100.2, 3.5),
+  };
+  const std::vector<Element> doc = parse_svg(written(
+      [&](std::ostream& out) { abt::sar::write_summary_svg(out, field_trial(), cells); }));
+  std::multiset<std::string> labels;
+  for (const Element& e : doc) {
+    if (e.name == "text") labels.insert(e.text);
+  }
+  EXPECT_EQ(labels.count("100"), 1u);  // offboard TP
+  EXPECT_EQ(labels.count("99"), 1u);   // hybrid TP
+  EXPECT_EQ(labels.count("0.5"), 1u);  // hybrid FP
+  EXPECT_EQ(labels.count("0"), 1u);    // offboard FP
 }
 
 TEST(ReportSvg, SummaryBarsAreToScaleOnTheirAxes) {

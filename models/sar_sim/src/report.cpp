@@ -1307,7 +1307,11 @@ class SummaryChart {
       const double top = percent_.y(100.0 * share);
       to.rect({left, top}, {kBar, percent_.bottom - top}, paint,
               attr("class", name) + data + attr("data-value", percent(share)));
-      to.text({centre, top - 3.0}, format_finite(100.0 * share, 0), kValue);
+      // Whole percents as such; a share like 1 run in 200 with its tenth
+      // (0.5, not 0).
+      const double value = 100.0 * share;
+      const bool whole = std::abs(value - std::round(value)) < 0.05;
+      to.text({centre, top - 3.0}, format_finite(value, whole ? 0 : 1), kValue);
     };
     share_bar(c.true_positive, x, {.fill = colour}, "tp-bar");
     share_bar(c.false_positive, x + kBar + kPairGap,
