@@ -126,7 +126,7 @@ struct Search {
     if (start == nullptr && settings.paired_root && !tree.histories.empty() &&
         tree.beliefs[kRoot].first_action != kNone) [[unlikely]] {
       const std::uint32_t an = select_action(kRoot);
-      const State s = paired_root_state(an);
+      State s = paired_root_state(an);
       Rng stream(derive_seed(root_salt, paired_index(an)));
       std::swap(rng, stream);
       struct Restore {
@@ -134,7 +134,7 @@ struct Search {
         Rng& b;
         ~Restore() { std::swap(a, b); }
       } restore{rng, stream};
-      descend(s, an);
+      descend(std::move(s), an);
       return;
     }
     descend(start != nullptr    ? *start
