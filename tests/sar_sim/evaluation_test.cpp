@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "abt/sar/sim/mission.hpp"
@@ -73,6 +74,7 @@ TEST(Evaluation, CountsThePlannerStepsOverTheVictimThatStayedSilent) {
     s.observation.y = y;
     s.observation.z = 16.0;
     s.observation.detected = detected;
+    s.observation.confidence = detected ? 0.375 : 0.0;
     return s;
   };
   run.steps = {step(10.0, 20.0, false), step(11.0, 21.0, true), step(15.0, 20.0, false),
@@ -80,12 +82,18 @@ TEST(Evaluation, CountsThePlannerStepsOverTheVictimThatStayedSilent) {
   abt::sar::count_steps_over_victim(run, abt::sar::Camera::rgb(), 0.0);
   EXPECT_EQ(run.steps_over_victim, 2u);
   EXPECT_EQ(run.silent_over_victim, 1u);
+  // The detected one's height and confidence; the one outside does not count.
+  EXPECT_EQ(run.confidence_over_victim, (std::vector<std::pair<double, double>>{{16.0, 0.375}}));
   RunRecord none = outcome(true, false, 100.0);
   none.steps = run.steps;
   abt::sar::count_steps_over_victim(none, abt::sar::Camera::rgb(), 0.0);  // no victim
   EXPECT_EQ(none.steps_over_victim, 0u);
   const std::vector<RunRecord> runs = {run, run, none};
-  EXPECT_DOUBLE_EQ(abt::sar::summarise(FlightMode::offboard, "L1", runs).silent_over_victim, 0.5);
+  const abt::sar::EvaluationCell cell = abt::sar::summarise(FlightMode::offboard, "L1", runs);
+  EXPECT_DOUBLE_EQ(cell.silent_over_victim, 0.5);
+  ASSERT_EQ(cell.confidence_by_height.size(), 1u);
+  EXPECT_EQ(cell.confidence_by_height.at(16).steps, 2u);
+  EXPECT_DOUBLE_EQ(cell.confidence_by_height.at(16).sum, 0.75);
   EXPECT_TRUE(std::isnan(
       abt::sar::summarise(FlightMode::offboard, "L1", std::vector<RunRecord>{none})
           .silent_over_victim));

@@ -453,7 +453,20 @@ TEST(ReportTables, RowsInThePapersOrderBesideItsFigures) {
   EXPECT_EQ(lines.at(timing + 2 + 1),
             "| offboard (L1) | 6/10 | 150.12 | 20.50 | 8.37 | 146.24 | 128.70 | 64.35 | 123.46 |");
   EXPECT_EQ(lines.at(timing + 2 + 6), "| hybrid (random) | 0/4 | - | - | - | - | - | - | 12.00 |");
-  EXPECT_EQ(lines.size(), timing + 2 + order.size());
+  EXPECT_EQ(lines.size(), timing + 2 + order.size());  // no confidence measured: no third table
+}
+
+TEST(ReportTables, TheConfidenceOverTheVictimIsTabledByHeightOverAllCells) {
+  std::vector<EvaluationCell> cells = {cell(FlightMode::offboard, "L1", 2, 1.0, 0.0, 0.0),
+                                       cell(FlightMode::hybrid, "L2", 2, 1.0, 0.0, 0.0)};
+  cells[0].confidence_by_height[16].add(0.2);
+  cells[0].confidence_by_height[10].add(0.6);
+  cells[1].confidence_by_height[16].add(0.4);
+  const std::vector<std::string> lines = lines_of(abt::sar::format_tables(cells));
+  const std::size_t header = line_index(lines, "| height (m) | steps | mean | SD |");
+  EXPECT_EQ(lines.at(header + 2), "| 10 | 1 | 0.600 | - |");
+  EXPECT_EQ(lines.at(header + 3), "| 16 | 2 | 0.300 | 0.141 |");  // sd of 0.2 and 0.4
+  EXPECT_EQ(lines.size(), header + 4);
 }
 
 TEST(ReportTables, WithoutCellsTheHeadersRemain) {

@@ -54,6 +54,9 @@ EvaluationCell summarise(FlightMode mode, const std::string& site,
   for (const RunRecord& r : runs) {
     over += r.steps_over_victim;
     silent += r.silent_over_victim;
+    for (const auto& [height, confidence] : r.confidence_over_victim) {
+      cell.confidence_by_height[static_cast<int>(std::lround(height))].add(confidence);
+    }
     cell.true_positive += r.true_positive ? 1.0 : 0.0;
     cell.false_positive += r.false_positive ? 1.0 : 0.0;
     cell.false_negative += r.false_negative ? 1.0 : 0.0;

@@ -59,6 +59,7 @@ void score_reports(RunRecord& run, double match_radius) {
 void count_steps_over_victim(RunRecord& run, const Camera& camera, double yaw) {
   run.steps_over_victim = 0;
   run.silent_over_victim = 0;
+  run.confidence_over_victim.clear();
   if (!run.victim) return;
   for (const StepRecord& step : run.steps) {
     const SearchObservation& o = step.observation;
@@ -68,6 +69,7 @@ void count_steps_over_victim(RunRecord& run, const Camera& camera, double yaw) {
     }
     ++run.steps_over_victim;
     run.silent_over_victim += o.detected ? 0 : 1;
+    if (o.detected) run.confidence_over_victim.emplace_back(o.z, o.confidence);
   }
 }
 

@@ -645,14 +645,36 @@ std::string format_tables(std::span<const EvaluationCell> cells) {
                        p ? optional_time(p->sd_time) : "-", p ? optional_time(p->se_time) : "-",
                        format_finite(c.max_planning_ms, 2)});
   }
-  return "Detection outcomes per run (paper: Tab. metrics_rgb). Silent over victim: of the "
-         "planner steps that ended with the victim under the camera (at the reported pose), the "
-         "share that reported no detection, what a detector profile's miss_probability is "
-         "fitted to\n\n" +
-         support::render_markdown(outcomes) +
-         "\nTime to locate the victim, s, over the runs that located it (paper: Tab. "
-         "duration_rgb; it gives mission mode one figure for both sites)\n\n" +
-         support::render_markdown(durations);
+  std::string text =
+      "Detection outcomes per run (paper: Tab. metrics_rgb). Silent over victim: of the "
+      "planner steps that ended with the victim under the camera (at the reported pose), the "
+      "share that reported no detection, what a detector profile's miss_probability is "
+      "fitted to\n\n" +
+      support::render_markdown(outcomes) +
+      "\nTime to locate the victim, s, over the runs that located it (paper: Tab. "
+      "duration_rgb; it gives mission mode one figure for both sites)\n\n" +
+      support::render_markdown(durations);
+  std::map<int, ConfidenceBin> by_height;
+  for (const EvaluationCell& c : cells) {
+    for (const auto& [height, bin] : c.confidence_by_height) by_height[height].merge(bin);
+  }
+  if (by_height.empty()) return text;
+  support::Table confidence = figures_table({"height (m)", "steps", "mean", "SD"});
+  for (const auto& [height, bin] : by_height) {
+    const double n = static_cast<double>(bin.steps);
+    const double mean = bin.sum / n;
+    const double sd = bin.steps > 1 ? std::sqrt(std::max(0.0, (bin.squares - n * mean * mean) /
+                                                                   (n - 1.0)))
+                                    : std::numeric_limits<double>::quiet_NaN();
+    confidence.add_row(
+        {std::to_string(height), std::to_string(bin.steps), format_finite(mean, 3),
+         format_finite(sd, 3)});
+  }
+  return text +
+         "\nMeasured confidence of the planner steps over the victim that reported a "
+         "detection, over every mode and site above, by the reported height rounded to the "
+         "metre: what a detector profile's planner_confidence is fitted to\n\n" +
+         support::render_markdown(confidence);
 }
 
 void write_reports_geojson(std::ostream& out, const SimScenario& scenario,

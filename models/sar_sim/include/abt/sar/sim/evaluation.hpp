@@ -10,6 +10,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <optional>
 #include <span>
 #include <string>
@@ -21,6 +22,23 @@
 namespace abt::sar {
 
 /// One row of the tables: one mode at one site.
+/// Sums of a set of measured confidences.
+struct ConfidenceBin {
+  std::size_t steps = 0;
+  double sum = 0.0;
+  double squares = 0.0;
+  void add(double confidence) {
+    ++steps;
+    sum += confidence;
+    squares += confidence * confidence;
+  }
+  void merge(const ConfidenceBin& other) {
+    steps += other.steps;
+    sum += other.sum;
+    squares += other.squares;
+  }
+};
+
 struct EvaluationCell {
   FlightMode mode = FlightMode::mission;
   std::string site;
@@ -39,6 +57,10 @@ struct EvaluationCell {
   /// Of the planner steps over the victim (RunRecord::steps_over_victim),
   /// the share that reported no detection; NaN without one.
   double silent_over_victim = 0.0;
+  /// The measured confidence of the planner steps over the victim that
+  /// reported a detection (RunRecord::confidence_over_victim), by the
+  /// reported height rounded to the metre.
+  std::map<int, ConfidenceBin> confidence_by_height;
 };
 
 /// The paper's figures for a row (Tabs. metrics_rgb and duration_rgb), when

@@ -13,6 +13,8 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -53,13 +55,18 @@ struct RunRecord : FlightRecord {
   /// what DetectorProfile::miss_probability is fitted to.
   std::size_t steps_over_victim = 0;
   std::size_t silent_over_victim = 0;
+  /// The (reported height m, measured confidence) of the steps over the
+  /// victim that reported a detection: what DetectorProfile::
+  /// planner_confidence is fitted to.
+  std::vector<std::pair<double, double>> confidence_over_victim;
 };
 
 /// The paper's outcome of `run`'s reports against its victim: sets the
 /// true/false positive and false negative flags and the time to locate.
 void score_reports(RunRecord& run, double match_radius);
 
-/// Sets `run`'s steps_over_victim and silent_over_victim from its planner
+/// Sets `run`'s steps_over_victim, silent_over_victim and
+/// confidence_over_victim from its planner
 /// steps, with the footprint of `camera` at each step's reported pose.
 void count_steps_over_victim(RunRecord& run, const Camera& camera, double yaw);
 
