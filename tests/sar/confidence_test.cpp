@@ -5,14 +5,17 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 
 #include "abt/errors.hpp"
+#include "sar/sar_test_support.hpp"
 
 namespace {
 
 using abt::sar::ConfidenceModel;
 using abt::sar::ConfidenceReading;
+using abt::sar::HeightCurve;
 
 // Fig. rgb_confidence: 19.51 % at 16 m, 90.0 % at 10 m (directly above the
 // victim, so the Manhattan distance is the altitude). Fig.
@@ -85,6 +88,45 @@ TEST(Confidence, ValidateRejectsBadConstants) {
   model.z_min = 16.0;
   EXPECT_THROW(model.validate(), abt::InvalidArgument);
   EXPECT_NO_THROW(ConfidenceModel{}.validate());
+}
+
+TEST(HeightCurve, InterpolatesAndClamps) {
+  const HeightCurve curve{{{5.0, 1.0}, {10.0, 0.5}, {20.0, 0.0}}};
+  EXPECT_EQ(curve(0.0), 1.0);
+  EXPECT_EQ(curve(5.0), 1.0);
+  EXPECT_DOUBLE_EQ(curve(7.5), 0.75);
+  EXPECT_EQ(curve(10.0), 0.5);
+  EXPECT_DOUBLE_EQ(curve(12.5), 0.375);
+  EXPECT_EQ(curve(20.0), 0.0);
+  EXPECT_EQ(curve(100.0), 0.0);
+  const HeightCurve single{{{3.0, 0.2}}};
+  EXPECT_EQ(single(50.0), 0.2);
+  EXPECT_EQ(single(1.0), 0.2);
+  EXPECT_EQ(HeightCurve()(10.0), 0.0);
+}
+
+TEST(Confidence, ACurveByHeightReplacesEqZeta) {
+  ConfidenceModel model;
+  EXPECT_DOUBLE_EQ(model.predict(1.5, 10.0), model(11.5));  // Eq. zeta: the Manhattan sum
+  model.by_height = HeightCurve{{{10.0, 0.7}, {16.0, 0.3}}};
+  EXPECT_DOUBLE_EQ(model.predict(0.0, 13.0), 0.5);
+  EXPECT_DOUBLE_EQ(model.predict(2.5, 13.0), 0.5);  // the offset does not count
+  EXPECT_DOUBLE_EQ(model.predict(0.0, 6.0), 0.7);   // clamped at the curve's ends
+  model.reading = ConfidenceReading::literal;       // unused with a curve
+  EXPECT_DOUBLE_EQ(model.predict(0.0, 16.0), 0.3);
+  EXPECT_NO_THROW(model.validate());
+}
+
+TEST(Confidence, ValidateRejectsABadCurve) {
+  ConfidenceModel model;
+  model.by_height = HeightCurve{{{10.0, 0.7}, {8.0, 0.3}}};
+  EXPECT_EQ(abt::sar::test::error_of([&] { model.validate("planner"); }),
+            "planner.by_height[1]: heights must be finite, non-negative and increasing, got 8");
+  model.by_height = HeightCurve{{{10.0, 1.2}}};
+  EXPECT_EQ(abt::sar::test::error_of([&] { model.validate("planner"); }),
+            "planner.by_height[0]: the confidence must be in [0, 1], got 1.2");
+  model.by_height = HeightCurve{{{std::nan(""), 0.5}}};
+  EXPECT_THROW(model.validate(), abt::InvalidArgument);
 }
 
 TEST(MeasuredConfidence, IsTheShareOfPositiveFrames) {

@@ -13,6 +13,7 @@
 #include "abt/sar/flight/scenario.hpp"
 #include "abt/solver.hpp"
 #include "sar/exact_trial.hpp"
+#include "sar/sar_test_support.hpp"
 
 namespace {
 
@@ -82,6 +83,36 @@ TEST(VictimSearch, ClimbStopsAtTheLimitsAndIsRefusedThere) {
   EXPECT_NEAR(model.setpoint({5, 5, 15}, Move::up).z(), 16.0, 1e-12);
 }
 
+TEST(VictimSearch, ADetectionPriorIsNormalAboutTheDetection) {
+  SearchProblem p = exact_problem();
+  p.prior.kind = abt::sar::VictimPrior::Kind::detection;
+  p.prior.detection = Eigen::Vector2d(12.0, 30.0);
+  p.prior.detection_sd = 0.8;
+  const VictimSearchModel model(p);
+  abt::Rng rng(5);
+  constexpr int kDraws = 4000;
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  Eigen::Vector2d squares = Eigen::Vector2d::Zero();
+  for (int i = 0; i < kDraws; ++i) {
+    const SearchState s = model.sample_initial_state(rng);
+    const Eigen::Vector2d d(s.victim_x - 12.0, s.victim_y - 30.0);
+    sum += d;
+    squares += d.cwiseProduct(d);
+  }
+  // Means within 4 standard errors (0.8 / sqrt(4000) = 0.013), sds within 5 %.
+  EXPECT_NEAR(sum.x() / kDraws, 0.0, 0.05);
+  EXPECT_NEAR(sum.y() / kDraws, 0.0, 0.05);
+  EXPECT_NEAR(std::sqrt(squares.x() / kDraws), 0.8, 0.04);
+  EXPECT_NEAR(std::sqrt(squares.y() / kDraws), 0.8, 0.04);
+  p.prior.detection_sd = 0.0;
+  EXPECT_EQ(abt::sar::test::error_of([&] { (void)VictimSearchModel(p); }),
+            "prior.detection_sd: must be positive, got 0");
+  p.prior.detection_sd = 1.0;
+  p.prior.detection.x() = std::nan("");
+  EXPECT_EQ(abt::sar::test::error_of([&] { (void)VictimSearchModel(p); }),
+            "prior.detection: must be finite");
+}
+
 TEST(VictimSearch, GeofenceHoldsTheUavAndCostsROut) {
   const VictimSearchModel model(exact_problem());
   abt::Rng rng(1);
@@ -112,6 +143,27 @@ TEST(VictimSearch, VictimUnderTheFootprintIsDetectedWithModelledConfidence) {
   // Algorithm 1's detection branch at the top altitude: r_dtc only.
   EXPECT_DOUBLE_EQ(step.reward, 25.0);
   EXPECT_FALSE(step.terminal);
+}
+
+TEST(VictimSearch, ACurveByHeightGivesTheConfidenceOfTheUavsHeight) {
+  SearchProblem p = exact_problem();
+  p.settings.confidence_by_height = abt::sar::HeightCurve{{{14.0, 0.7}, {16.0, 0.35}}};
+  p.settings.threshold = 0.6;
+  const VictimSearchModel model(std::move(p));
+  abt::Rng rng(2);
+  // The step of the test above: 1 m east of the victim at 16 m.
+  const auto top = model.step(at(5, 5, 16, 6, 8.1), Move::forward, rng);
+  ASSERT_TRUE(top.next_state.detected);
+  EXPECT_DOUBLE_EQ(top.next_state.confidence, 0.35);
+  EXPECT_DOUBLE_EQ(top.observation.confidence, 0.35);
+  EXPECT_FALSE(top.terminal);
+  // Two metres down: 0.7 >= zeta confirms, where Eq. zeta (0.18 at the
+  // Manhattan distance of 15 m) would not.
+  const auto low = model.step(top.next_state, Move::down, rng);
+  ASSERT_TRUE(low.next_state.detected);
+  EXPECT_NEAR(low.next_state.z, 14.0, 1e-9);
+  EXPECT_NEAR(low.next_state.confidence, 0.7, 1e-9);
+  EXPECT_TRUE(low.terminal);
 }
 
 TEST(VictimSearch, DescendingOverTheVictimConfirmsIt) {

@@ -14,24 +14,8 @@
 namespace {
 
 using abt::sar::DetectorProfile;
-using abt::sar::HeightCurve;
 using abt::sar::test::error_of;
 
-
-TEST(HeightCurve, InterpolatesAndClamps) {
-  const HeightCurve curve{{{5.0, 1.0}, {10.0, 0.5}, {20.0, 0.0}}};
-  EXPECT_EQ(curve(0.0), 1.0);
-  EXPECT_EQ(curve(5.0), 1.0);
-  EXPECT_DOUBLE_EQ(curve(7.5), 0.75);
-  EXPECT_EQ(curve(10.0), 0.5);
-  EXPECT_DOUBLE_EQ(curve(12.5), 0.375);
-  EXPECT_EQ(curve(20.0), 0.0);
-  EXPECT_EQ(curve(100.0), 0.0);
-  const HeightCurve single{{{3.0, 0.2}}};
-  EXPECT_EQ(single(50.0), 0.2);
-  EXPECT_EQ(single(1.0), 0.2);
-  EXPECT_EQ(HeightCurve()(10.0), 0.0);
-}
 
 // ------------------------------------------------------------------ profiles
 
@@ -63,6 +47,7 @@ TEST(DetectorProfile, ShippedFilesAreTheBuiltIns) {
     EXPECT_EQ(file.spurious_rate, builtin.spurious_rate);
     EXPECT_EQ(file.confirmation_threshold, builtin.confirmation_threshold);
     EXPECT_EQ(file.miss_probability, builtin.miss_probability);
+    EXPECT_EQ(file.planner_confidence.points, builtin.planner_confidence.points);
   }
 }
 
@@ -156,6 +141,10 @@ TEST(DetectorProfile, ParsesAndKeepsDefaults) {
   EXPECT_EQ(p.occlusion_exponent, defaults.occlusion_exponent);
   EXPECT_EQ(p.score_threshold, defaults.score_threshold);
   EXPECT_EQ(p.miss_probability, 0.0);  // the paper's model
+  EXPECT_TRUE(p.planner_confidence.points.empty());  // Eq. zeta
+  const DetectorProfile curve = abt::sar::parse_detector_profile(
+      minimal_profile() + "planner_confidence: [[10, 0.7], [16, 0.3]]\n", "test.yaml");
+  EXPECT_DOUBLE_EQ(curve.planner_confidence(13.0), 0.5);
 }
 
 TEST(DetectorProfile, YamlErrorsNameLineColumnAndKey) {
@@ -167,6 +156,10 @@ TEST(DetectorProfile, YamlErrorsNameLineColumnAndKey) {
             "test.yaml:9:25: confirmation_threshold: must be in (0, 1], got 1.2");
   EXPECT_EQ(parse_error(minimal_profile() + "miss_probability: 1\n"),
             "test.yaml:9:19: miss_probability: must be in [0, 1), got 1");
+  EXPECT_EQ(parse_error(minimal_profile() + "planner_confidence: [[10, 0.7], [16, 1.5]]\n"),
+            "test.yaml:9:33: planner_confidence[1]: value must be in [0, 1], got 1.5");
+  EXPECT_EQ(parse_error(minimal_profile() + "planner_confidence: []\n"),
+            "test.yaml:9:21: planner_confidence: must have at least one (height, value) point");
   EXPECT_EQ(parse_error(replaced(minimal_profile(), "[16, 0.4]", "[4, 0.4]")),
             "test.yaml:6:5: detection[1]: heights must increase, got 4 after 5");
   EXPECT_EQ(parse_error(replaced(minimal_profile(), "frame_rate: 10", "frame_rate: fast")),

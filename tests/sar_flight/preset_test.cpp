@@ -28,6 +28,9 @@ TEST(PlannerPreset, PaperKeepsTheScenariosSettings) {
   EXPECT_EQ(out.sweep_step, 0.0);  // the paper's seven moves
   EXPECT_FALSE(out.confidence_in_view);
   EXPECT_EQ(out.miss_probability, 0.0);
+  EXPECT_TRUE(out.confidence_by_height.points.empty());  // Eq. zeta
+  EXPECT_FALSE(out.inspect_from_above);
+  EXPECT_EQ(out.inspection_spread, 0.0);  // the footprint prior
 }
 
 TEST(PlannerPreset, RevisedTakesTheDetectorsThresholdAndOutbidsHovering) {
@@ -49,6 +52,15 @@ TEST(PlannerPreset, RevisedTakesTheDetectorsThresholdAndOutbidsHovering) {
   EXPECT_EQ(rgb.miss_probability, DetectorProfile::builtin("rgb").miss_probability);
   EXPECT_EQ(thermal.miss_probability, DetectorProfile::builtin("thermal").miss_probability);
   EXPECT_GT(rgb.miss_probability, 0.0);
+  // The planner predicts the confidence its payload gives, by height.
+  EXPECT_EQ(rgb.confidence_by_height.points,
+            DetectorProfile::builtin("rgb").planner_confidence.points);
+  EXPECT_EQ(thermal.confidence_by_height.points,
+            DetectorProfile::builtin("thermal").planner_confidence.points);
+  EXPECT_FALSE(rgb.confidence_by_height.points.empty());
+  // An inspection starts above its detection, with a prior about it.
+  EXPECT_TRUE(rgb.inspect_from_above);
+  EXPECT_EQ(rgb.inspection_spread, 1.0);
   // Nothing else moves.
   SearchSettings same = rgb;
   same.threshold = paper.threshold;

@@ -298,6 +298,43 @@ TEST(Mission, HybridInspectsTheVictimItSees) {
   EXPECT_GE(confirmed_at_victim, runs - 2);
 }
 
+/// Hybrid at L1 under `preset`: the horizontal distance from each
+/// inspection's detection to the true UAV when the inspection's first
+/// action starts, over four seeds.
+std::vector<double> offsets_at_first_action(abt::sar::PlannerPreset preset) {
+  SimScenario scenario = trial();
+  scenario.settings = abt::sar::preset_settings(
+      scenario, abt::sar::DetectorProfile::builtin("rgb"), preset);
+  std::vector<double> offsets;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    const RunRecord run = abt::sar::run_mission(scenario, quick(FlightMode::hybrid),
+                                                trial().world.site("L1").position, "L1", seed);
+    for (const abt::sar::InspectionRecord& i : run.inspections) {
+      const auto first = std::find_if(run.steps.begin(), run.steps.end(),
+                                      [&](const auto& step) { return step.time >= i.start; });
+      if (first == run.steps.end() || first->time > i.end) continue;
+      const auto at = std::find_if(run.path.begin(), run.path.end(),
+                                   [&](const auto& p) { return p.time >= first->time - 1e-9; });
+      if (at != run.path.end()) offsets.push_back((at->position.head<2>() - i.at).norm());
+    }
+  }
+  return offsets;
+}
+
+TEST(Mission, UnderTheRevisedPresetAnInspectionStartsAboveItsDetection) {
+  // The first frame to see the victim sees it at the footprint's leading
+  // edge, 2.6 m ahead at 16 m. The paper's inspection plans from where the
+  // UAV stopped (3.3 to 3.6 m away here); the revised one flies over the
+  // detection during the boot (SearchSettings::inspect_from_above).
+  const std::vector<double> paper = offsets_at_first_action(abt::sar::PlannerPreset::paper);
+  const std::vector<double> revised = offsets_at_first_action(abt::sar::PlannerPreset::revised);
+  ASSERT_FALSE(paper.empty());
+  ASSERT_FALSE(revised.empty());
+  // The true UAV: the reported position carries the GNSS error (0.6 m sd).
+  for (const double d : revised) EXPECT_LT(d, 1.5);
+  for (const double d : paper) EXPECT_GT(d, 2.5);
+}
+
 TEST(Mission, NoVictimNoFalseNegative) {
   const RunRecord run =
       abt::sar::run_mission(trial(), quick(FlightMode::hybrid), std::nullopt, "none", 3);

@@ -101,6 +101,8 @@ void SearchSettings::validate(std::string_view where) const {
           "must be in (0, 1], got " + detail::format_number(confidence_bucket));
   require(finite(sweep_step) && sweep_step >= 0.0, where, "sweep_step",
           "must be >= 0, got " + detail::format_number(sweep_step));
+  require(finite(inspection_spread) && inspection_spread >= 0.0, where, "inspection_spread",
+          "must be >= 0, got " + detail::format_number(inspection_spread));
   require(finite(miss_probability) && miss_probability >= 0.0 && miss_probability < 1.0, where,
           "miss_probability",
           "must be in [0, 1), got " + detail::format_number(miss_probability));
@@ -136,6 +138,15 @@ VictimSearchModel::VictimSearchModel(SearchProblem problem) : problem_(std::move
   }
   if (prior.kind == VictimPrior::Kind::footprint && !prior.footprint_at.allFinite()) {
     detail::raise<InvalidArgument>("prior.footprint_at: must be finite");
+  }
+  if (prior.kind == VictimPrior::Kind::detection) {
+    if (!prior.detection.allFinite()) {
+      detail::raise<InvalidArgument>("prior.detection: must be finite");
+    }
+    if (!(std::isfinite(prior.detection_sd) && prior.detection_sd > 0.0)) {
+      detail::raise<InvalidArgument>("prior.detection_sd: must be positive, got " +
+                                     detail::format_number(prior.detection_sd));
+    }
   }
   const Eigen::Vector3d& start = problem_.start;
   if (!start.allFinite()) detail::raise<InvalidArgument>("start: must be finite");
@@ -363,8 +374,7 @@ double VictimSearchModel::sweep_reaches(const Eigen::Vector2d& victim, double fr
 }
 
 double VictimSearchModel::modelled_confidence(const State& s) const {
-  const double distance = std::abs(s.x - s.victim_x) + std::abs(s.y - s.victim_y) + s.z;
-  return confidence_(distance);
+  return confidence_.predict(std::abs(s.x - s.victim_x) + std::abs(s.y - s.victim_y), s.z);
 }
 
 VictimSearchModel::State VictimSearchModel::with_detection(State s) const {
@@ -375,7 +385,12 @@ VictimSearchModel::State VictimSearchModel::with_detection(State s) const {
 }
 
 Eigen::Vector2d VictimSearchModel::sample_victim(Rng& rng) const {
-  if (problem_.prior.kind == VictimPrior::Kind::footprint) {
+  const VictimPrior& prior = problem_.prior;
+  if (prior.kind == VictimPrior::Kind::detection) {
+    const double dx = prior.detection_sd * standard_normal(rng);
+    return prior.detection + Eigen::Vector2d(dx, prior.detection_sd * standard_normal(rng));
+  }
+  if (prior.kind == VictimPrior::Kind::footprint) {
     // The footprint is a parallelogram: corner 0 plus a share of two edges.
     const Footprint f = footprint_at(problem_.prior.footprint_at);
     const double u = uniform01(rng);
@@ -775,7 +790,7 @@ double VictimSearchModel::heuristic_value(const State& s) const {
     double altitude = z;
     for (double j = 1; j <= steps_left && altitude > set.z_min; ++j) {
       altitude = std::max(set.z_min, altitude - set.climb_step);
-      if (confidence_(horizontal + altitude) >= set.threshold) {
+      if (confidence_.predict(horizontal, altitude) >= set.threshold) {
         best = std::max(best, sum + weight * (paid(altitude) + k.confirmation));
         break;
       }

@@ -103,3 +103,24 @@ confirmation_threshold: 0.5
 # L1, L2 and random sites (the planner steps whose reported pose had the
 # victim inside the footprint): 46 of 794, 5.8 %.
 miss_probability: 0.1
+
+# The share of a planner step's frames (of those with the victim in view)
+# that the planner's model predicts over a victim, by height (the `revised`
+# preset; the paper's model, and a profile without the key, take Eq. zeta,
+# a line in the UAV-victim distance from zeta_min at 16 m). The rule, the
+# same for every shipped profile: the mean measured confidence of the
+# planner steps over the victim that reported a detection, at the heights
+# every inspection passes (16 m down in 2 m steps to 10 m), rounded to two
+# decimals; the curve holds its 10 m value below, where the few steps come
+# from inspections that could not confirm higher (in stronger wind, or
+# beside a canopy). Measured on 2026-12-24 with `sar-mission evaluate
+# --detector thermal --mode hybrid,offboard --site random --runs 200 --seed
+# 21` (its table of
+# the confidence over the victim by height), before this key existed:
+#   16 m 0.248 (548 steps), 14 m 0.342 (448), 12 m 0.464 (491), 10 m 0.511 (178).
+# Eq. zeta gives 0.10, 0.27, 0.43 and 0.60 there.
+planner_confidence:
+  - [10, 0.51]
+  - [12, 0.46]
+  - [14, 0.34]
+  - [16, 0.25]

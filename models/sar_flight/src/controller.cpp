@@ -387,18 +387,28 @@ class FlightController::Loop {
   // ---- planner steps ----
 
   /// The planner from the UAV's position with `prior`, until it confirms
-  /// (true), discards (false), runs out of steps or the run ends.
-  bool plan(const VictimPrior& prior, std::size_t max_steps, bool inspection) {
+  /// (true), discards (false), runs out of steps or the run ends. With
+  /// `over`, the UAV flies above that ground point during the boot, at its
+  /// altitude, when the way there is clear, and the planner starts there.
+  bool plan(const VictimPrior& prior, std::size_t max_steps, bool inspection,
+            const std::optional<Eigen::Vector2d>& over = std::nullopt) {
     planning_ = true;
-    const bool confirmed = plan_steps(prior, max_steps, inspection);
+    const bool confirmed = plan_steps(prior, max_steps, inspection, over);
     planning_ = false;
     return confirmed;
   }
 
-  bool plan_steps(const VictimPrior& prior, std::size_t max_steps, bool inspection) {
+  bool plan_steps(const VictimPrior& prior, std::size_t max_steps, bool inspection,
+                  const std::optional<Eigen::Vector2d>& over = std::nullopt) {
     wait_for_planner();
     if (ending()) return false;
-    const Eigen::Vector3d from = guard_.apply(*pose_now_).setpoint;
+    Eigen::Vector3d from = guard_.apply(*pose_now_).setpoint;
+    if (over) {
+      const Eigen::Vector3d above = guard_.limit({over->x(), over->y(), from.z()});
+      if (!scenario_.occupancy.path_blocked(from, above, scenario_.settings.uav_radius)) {
+        from = guard_.apply(above).setpoint;
+      }
+    }
     send(from);
     auto seen = std::make_shared<const FootprintMap>(*seen_);
     unplanned_.clear();
@@ -720,10 +730,15 @@ class FlightController::Loop {
     inspection.at = at;
     const std::size_t steps_before = record_.run.steps.size();
     VictimPrior prior;
-    prior.kind = VictimPrior::Kind::footprint;
+    const double spread = scenario_.settings.inspection_spread;
+    prior.kind = spread > 0.0 ? VictimPrior::Kind::detection : VictimPrior::Kind::footprint;
     prior.footprint_at = {at.x(), at.y(), pose_now_->z()};
+    prior.detection = at;
+    if (spread > 0.0) prior.detection_sd = spread;
     prior.absent_probability = settings_.flight.inspection_absent_probability;
-    inspection.confirmed = plan(prior, settings_.flight.max_inspection_steps, true);
+    inspection.confirmed =
+        plan(prior, settings_.flight.max_inspection_steps, true,
+             scenario_.settings.inspect_from_above ? std::optional(at) : std::nullopt);
     inspection.end = elapsed();
     inspection.steps = record_.run.steps.size() - steps_before;
     record_.run.inspections.push_back(inspection);

@@ -2,7 +2,6 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include <algorithm>
 #include <array>
 #include <cmath>
 #include <numbers>
@@ -70,6 +69,7 @@ void check_profile(const DetectorProfile& p, Fail&& fail) {
   non_negative("occlusion_exponent", p.occlusion_exponent);
   positive("shake_scale_deg", p.shake_scale_deg);
   curve("look_alike", p.look_alike);
+  if (!p.planner_confidence.points.empty()) curve("planner_confidence", p.planner_confidence);
   probability("spurious_rate", p.spurious_rate, "");
   non_negative("pixel_noise", p.pixel_noise);
   probability("true_score_mean", p.true_score_mean, "");
@@ -133,11 +133,15 @@ DetectorProfile read_profile(const Field& doc) {
   doc.only_keys({"name", "camera", "detection", "look_alike", "frame_rate", "occlusion_exponent",
                  "shake_scale_deg", "spurious_rate", "pixel_noise", "true_score_mean",
                  "false_score_mean", "score_sd", "score_threshold",
-                 "confirmation_threshold", "miss_probability"});
+                 "confirmation_threshold", "miss_probability", "planner_confidence"});
   p.name = doc.at("name").as_string();
   p.camera = doc.at("camera").as_string();
   p.detection = read_curve(doc.at("detection"));
   p.look_alike = read_curve(doc.at("look_alike"));
+  if (const std::optional<Field> f = doc.get("planner_confidence")) {
+    p.planner_confidence = read_curve(*f);
+    if (p.planner_confidence.points.empty()) f->fail("must have at least one (height, value) point");
+  }
   const auto any = [](double) { return true; };
   for (const auto& [key, value] : numbers) doc.number_into(key, *value, any, "");
   check_profile(p, [&](const std::string& field, const std::string& message) {
@@ -148,17 +152,6 @@ DetectorProfile read_profile(const Field& doc) {
 }
 
 }  // namespace
-
-double HeightCurve::operator()(double height) const {
-  if (points.empty()) return 0.0;
-  if (!(height > points.front().first)) return points.front().second;
-  if (!(height < points.back().first)) return points.back().second;
-  const auto upper = std::upper_bound(points.begin(), points.end(), height,
-                                      [](double h, const auto& point) { return h < point.first; });
-  const auto& [h1, v1] = *upper;
-  const auto& [h0, v0] = *(upper - 1);
-  return v0 + (v1 - v0) * (height - h0) / (h1 - h0);
-}
 
 void DetectorProfile::validate(std::string_view where) const {
   check_profile(*this, [&](const std::string& field, const std::string& message) {

@@ -9,6 +9,16 @@
 
 namespace abt::sar {
 
+namespace {
+
+// The revised preset's inspection prior (m, sd per axis). The first frame's
+// detection lay 0.60 m (east) and 0.68 m (north) from the victim, sd over
+// 199 inspections of hybrid runs at the L-field's sites (2026-12-24,
+// docs/SAR.md); a metre covers that with room for a worse GNSS.
+constexpr double kInspectionSpread = 1.0;
+
+}  // namespace
+
 std::string_view to_string(PlannerPreset preset) {
   return preset == PlannerPreset::paper ? "paper" : "revised";
 }
@@ -44,7 +54,10 @@ SearchSettings preset_settings(const Scenario& scenario, const DetectorProfile& 
   out.sweep_step = scenario.survey.speed * out.time_step;
   out.confidence_in_view = true;
   out.offboard_inspections = true;
+  out.inspect_from_above = true;
+  out.inspection_spread = kInspectionSpread;
   out.miss_probability = detector.miss_probability;
+  out.confidence_by_height = detector.planner_confidence;
   return out;
 }
 

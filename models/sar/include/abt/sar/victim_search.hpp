@@ -158,6 +158,9 @@ struct SearchSettings {
   /// the camera looked, and the search goes on.
   double miss_probability = 0.0;
   ConfidenceReading confidence_reading = ConfidenceReading::decreasing;
+  /// The modelled confidence by height (ConfidenceModel::by_height), in
+  /// place of Eq. zeta when it has points; empty (the paper's): Eq. zeta.
+  HeightCurve confidence_by_height;
   double zeta_min = 0.10;  ///< minimum detection confidence
   /// What the measured confidence of a step is a share of: false (the
   /// paper's Eq. det-conf), all the step's frames; true, the frames that had
@@ -173,6 +176,18 @@ struct SearchSettings {
   /// after a discarded one; a later detection near it is no news. false (the
   /// paper's): the offboard planner alone follows every detection up.
   bool offboard_inspections = false;
+  /// An inspection (the mission layer's, not the model's): during the boot
+  /// hold the UAV flies over the detection at its altitude, where the
+  /// detection found the victim at the footprint's edge, and the planner
+  /// starts from there. false (the paper's): it holds where it was.
+  bool inspect_from_above = false;
+  /// An inspection's prior (the mission layer's, not the model's): 0 (the
+  /// paper's), the victim uniform over the camera's footprint about the
+  /// detection; above 0, normal about the detection with this sd per axis
+  /// (m; VictimPrior::Kind::detection). A detection places the victim far
+  /// better than a footprint does: over the whole footprint the planner
+  /// spends steps looking for a victim the detection already placed.
+  double inspection_spread = 0.0;
   RewardConstants reward;
 
   /// Throws abt::InvalidArgument naming the field after `where` for any
@@ -185,7 +200,7 @@ struct SearchSettings {
   [[nodiscard]] bool coverage_ends_search() const { return miss_probability == 0.0; }
 
   [[nodiscard]] ConfidenceModel confidence_model() const {
-    return {zeta_min, z_min, z_max, confidence_reading};
+    return {zeta_min, z_min, z_max, confidence_reading, confidence_by_height};
   }
 };
 
@@ -196,10 +211,16 @@ struct VictimPrior {
                 ///< (offboard mode); ground the seen map marks counts with the
                 ///< miss probability (not at all under the paper's model)
     footprint,  ///< uniform over one camera footprint (hybrid mode's inspection)
+    detection,  ///< normal about a detection's ground point (an inspection under
+                ///< the revised preset: SearchSettings::inspection_spread)
   };
   Kind kind = Kind::area;
   /// For `footprint`: the UAV position whose footprint bounds the victim.
   Eigen::Vector3d footprint_at = Eigen::Vector3d::Zero();
+  /// For `detection`: the detection's ground point, and the victim's sd
+  /// about it per axis (m, positive).
+  Eigen::Vector2d detection = Eigen::Vector2d::Zero();
+  double detection_sd = 1.0;
   /// The prior probability that there is no victim at all (a false detection).
   double absent_probability = 0.0;
 };

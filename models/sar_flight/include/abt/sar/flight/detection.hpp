@@ -19,16 +19,9 @@
 #include <Eigen/Core>
 
 #include "abt/sar/camera.hpp"
+#include "abt/sar/confidence.hpp"  // HeightCurve
 
 namespace abt::sar {
-
-/// A piecewise-linear function of the height: (height m, value) points in
-/// increasing height, clamped at both ends. An empty curve is 0 (validate()
-/// rejects one).
-struct HeightCurve {
-  std::vector<std::pair<double, double>> points;
-  [[nodiscard]] double operator()(double height) const;
-};
 
 struct DetectorProfile {
   std::string name;            ///< e.g. "rgb-mobilenet-ssd"
@@ -58,12 +51,19 @@ struct DetectorProfile {
   /// miss_probability under the `revised` preset), in [0, 1); 0, the
   /// paper's model, unless the profile gives its own.
   double miss_probability = 0.0;
+  /// The share of a planner step's frames that the planner's model predicts
+  /// over a victim in view, by height (ConfidenceModel::by_height under the
+  /// `revised` preset), values in [0, 1]; empty, the paper's Eq. zeta,
+  /// unless the profile gives its own. `sar-mission evaluate` measures it
+  /// (its table of the confidence over the victim by height).
+  HeightCurve planner_confidence;
 
   /// Throws abt::InvalidArgument naming the field after `where`: a non-
   /// positive frame rate or shake scale, a probability outside [0, 1], curve
   /// heights not increasing, an empty curve, a negative or non-finite value,
   /// an empty name or camera, a confirmation threshold outside (0, 1], a
-  /// miss probability outside [0, 1).
+  /// miss probability outside [0, 1), a planner confidence curve with
+  /// heights not increasing or values outside [0, 1].
   void validate(std::string_view where = "detector") const;
 
   /// The shipped profiles: "rgb" (MobileNet SSD on the RGB camera) and

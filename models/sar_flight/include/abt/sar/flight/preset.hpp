@@ -6,7 +6,7 @@
 /// - `paper`: the planner's settings exactly as the scenario gives them (the
 ///   shipped field trial gives Sandino et al.'s Tab. initial_conds and
 ///   reward_vars), so that the paper's tables can be reproduced;
-/// - `revised` (the default): the same, with seven changes:
+/// - `revised` (the default): the same, with ten changes:
 ///   - the confirmation threshold zeta is the detector's own
 ///     (`DetectorProfile::confirmation_threshold`): the share of a step's
 ///     frames that its payload delivers over a victim in view in the
@@ -30,8 +30,22 @@
 ///     detector's own chance (`DetectorProfile::miss_probability`), so that
 ///     one step without a detection does not rule out every place the
 ///     camera saw;
+///   - the planner's model predicts the confidence its payload gives over
+///     a victim, by height (`DetectorProfile::planner_confidence`, measured
+///     by `sar-mission evaluate`), in place of Eq. zeta, which gives
+///     zeta_min at 16 m where the RGB detector gives 0.31, and reaches the
+///     RGB threshold at 10 m only exactly above the victim (any offset
+///     needs a step lower), where the detector gives 0.65;
 ///   - offboard mode hands a detection to an inspection as hybrid mode does
 ///     (`offboard_inspections`) and searches on after a discarded one;
+///   - an inspection flies over its detection during the boot hold
+///     (`inspect_from_above`): the first frame to see a victim sees it at
+///     the footprint's leading edge, and from there the planner's first
+///     move was to centre over it;
+///   - an inspection's prior is normal about the detection, 1 m sd per
+///     axis (`inspection_spread`), where the paper's spreads the victim
+///     over the whole footprint (7 x 5 m at 16 m) and the planner spent
+///     steps looking for a victim the detection had already placed;
 ///   - the solver pairs its root episodes (`PlannerBudget::paired_root`,
 ///     set by preset_budget below): every action's k-th episode starts from
 ///     the same particle with the same random draws, so that a detour off
