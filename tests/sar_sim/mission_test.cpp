@@ -123,6 +123,31 @@ TEST(ObservationServer, InViewTheShareIsOfTheFramesThatLookedAtTheVictim) {
   EXPECT_NEAR(o.confidence, 4.0 / static_cast<double>(looking), 1e-12);
 }
 
+TEST(ObservationServer, AnInViewShareIsOfAtLeastAQuarterOfTheStepsFrames) {
+  // The same flight; a look-alike at (10, 30) enters the footprint's leading
+  // edge in the last 3 frames, each of which reports it. Of the 3 frames that
+  // saw it, that would be a share of 1; it is 3 of a quarter of the 41.
+  const abt::sar::Camera camera = abt::sar::Camera::rgb();
+  const Eigen::Vector2d spot{10.0, 30.0};
+  ObservationServer server(camera, 0.0, 0.10, true);
+  std::size_t looking = 0;
+  for (int i = 0; i < 41; ++i) {
+    abt::sar::CameraPose pose;
+    pose.position = {10.0, 20.0 + 8.0 * i / 40.0, 16.0};
+    Frame f;
+    if (abt::sar::project_footprint(camera, pose.position).contains(spot)) {
+      ++looking;
+      f = frame_with({*abt::sar::project_to_image(camera, pose, spot)});
+    }
+    server.add(f, pose.position);
+  }
+  ASSERT_EQ(looking, 3u);
+  const abt::sar::SearchObservation o = server.observe({10.0, 28.0, 16.0}, false);
+  EXPECT_TRUE(o.detected);
+  EXPECT_NEAR(o.confidence, 3.0 / (ObservationServer::kLeastInView * 41.0), 1e-12);
+  EXPECT_LT(o.confidence, 0.6);
+}
+
 TEST(ObservationServer, TheBestDetectionOfAFrameGivesThePosition) {
   const abt::sar::Camera camera = abt::sar::Camera::rgb();
   ObservationServer server(camera, 0.0, 0.10);

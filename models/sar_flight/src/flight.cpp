@@ -135,14 +135,15 @@ SearchObservation ObservationServer::observe(const Eigen::Vector3d& reported,
   o.obstacle_ahead = obstacle_ahead;
   if (frames_ == 0 || positive_ == 0) return o;
   const Eigen::Vector2d mean = best_sum_ / static_cast<double>(positive_);
-  std::size_t looked = frames_;
+  auto looked = static_cast<double>(frames_);
   if (in_view_) {
-    looked = positive_;
+    std::size_t in_view = positive_;
     for (const Eigen::Vector3d& pose : poses_) {
-      if (project_footprint(camera_, pose, yaw_).contains(mean)) ++looked;
+      if (project_footprint(camera_, pose, yaw_).contains(mean)) ++in_view;
     }
+    looked = std::max(static_cast<double>(in_view), kLeastInView * looked);
   }
-  const double share = static_cast<double>(positive_) / static_cast<double>(looked);
+  const double share = static_cast<double>(positive_) / looked;
   if (share < zeta_min_) return o;
   o.detected = true;
   o.confidence = share;

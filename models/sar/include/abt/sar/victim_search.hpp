@@ -165,7 +165,9 @@ struct SearchSettings {
   /// What the measured confidence of a step is a share of: false (the
   /// paper's Eq. det-conf), all the step's frames; true, the frames that had
   /// the detected victim in view (the positive ones and those whose
-  /// footprint held the estimate). The two agree while the UAV holds still;
+  /// footprint held the estimate), and of at least a quarter of the step's
+  /// frames (ObservationServer::kLeastInView). The two agree while the UAV
+  /// holds still;
   /// on a move, a victim under the camera for a third of the step is
   /// measured by those frames, not diluted by the two thirds that never
   /// looked at it.

@@ -114,8 +114,16 @@ class ObservationServer {
  public:
   /// `zeta_min`: the least share of positive frames that counts as a
   /// detection. `in_view`: the share is of the frames that had the estimate
-  /// in view (SearchSettings::confidence_in_view), not of all the step's.
+  /// in view (SearchSettings::confidence_in_view), not of all the step's,
+  /// but of at least kLeastInView of them: a few positive frames whose
+  /// estimate no other frame of the step had in view (a look-alike caught
+  /// at the footprint's edge) are a few frames' evidence, not a share of 1.
   ObservationServer(Camera camera, double yaw, double zeta_min, bool in_view = false);
+
+  /// The least share of a step's frames that an in-view share is taken of:
+  /// a quarter, under the third of a step (at the survey's 2 m/s, at 16 m)
+  /// that a victim passed at a leg's end stays in view.
+  static constexpr double kLeastInView = 0.25;
 
   /// Adds a frame seen from `reported` (the GNSS position at the frame).
   void add(const Frame& frame, const Eigen::Vector3d& reported);

@@ -23,9 +23,10 @@
 ///     straight flight to each possible victim, draw the UAV to the middle
 ///     of the belief and leave the area's edges unsearched;
 ///   - a step's measured confidence is the share of the frames that had the
-///     detected victim in view (`confidence_in_view`), so that a victim
-///     passed at survey speed, under the camera for part of a step, is not
-///     lost below zeta_min among frames that never looked at it;
+///     detected victim in view (`confidence_in_view`; of at least a quarter
+///     of the step's frames), so that a victim passed at survey speed,
+///     under the camera for part of a step, is not lost below zeta_min
+///     among frames that never looked at it;
 ///   - the planner's model misses a victim under the camera with the
 ///     detector's own chance (`DetectorProfile::miss_probability`), so that
 ///     one step without a detection does not rule out every place the
