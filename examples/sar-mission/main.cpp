@@ -62,6 +62,7 @@ struct Options {
   double step_wall_ms = 0.0;
   double boot_wall_ms = 0.0;
   double exploration = PlannerBudget{}.exploration;
+  std::size_t max_depth = PlannerBudget{}.max_depth;
   std::size_t threads = 0;
   std::vector<std::size_t> particle_steps;
   std::string preset = "revised";
@@ -107,6 +108,7 @@ MissionSettings mission_settings(const Options& o, Scenario& scenario) {
   s.planner.step_wall = std::chrono::milliseconds(std::llround(o.step_wall_ms));
   s.planner.boot_wall = std::chrono::milliseconds(std::llround(o.boot_wall_ms));
   s.planner.exploration = o.exploration;
+  s.planner.max_depth = o.max_depth;
   s.particle_steps = o.particle_steps;
   if (o.inspection_steps) s.max_inspection_steps = *o.inspection_steps;
   if (!o.survey_plan.empty())
@@ -459,6 +461,11 @@ int main(int argc, char** argv) {
     cmd->add_option("--boot-ms", o.boot_wall_ms,
                     "Boot planning against the wall clock (ms) instead");
     cmd->add_option("--exploration", o.exploration, "UCB exploration constant")
+        ->capture_default_str();
+    cmd->add_option("--max-depth", o.max_depth,
+                    "Planning horizon: planner steps an episode looks ahead before the "
+                    "model's heuristic values the rest")
+        ->check(CLI::Range(std::size_t{1}, std::size_t{1000}))
         ->capture_default_str();
     cmd->add_option("--preset", o.preset,
                     "Planner preset: revised (this project's) or paper (Sandino et al.'s "
