@@ -234,6 +234,34 @@ TEST(VictimSearch, FlyingIntoTheTreeCrashes) {
   EXPECT_FALSE(clear.observation.obstacle_ahead);
 }
 
+TEST(VictimSearch, AClearanceKeepsMovesOffObstaclesButLetsTheUavOut) {
+  SearchProblem p = exact_problem();
+  p.settings.clearance = 1.0;
+  const VictimSearchModel wary(p);
+  const VictimSearchModel plain(exact_problem());
+  abt::Rng rng(6);
+  // The tree of the test above; forward from y = 39.5 at 5.25 m ends at
+  // 40.52, 0.98 m short of the canopy's voxels (y = 41.5): clear by the
+  // radius (0.35 m), not by the radius and the clearance (1.35 m).
+  const SearchState s = at(12, 39.5, 5.25, 1, 1);
+  EXPECT_FALSE(plain.step(s, Move::forward, rng).next_state.crashed);
+  const auto near = wary.step(s, Move::forward, rng);
+  EXPECT_TRUE(near.next_state.crashed);
+  EXPECT_TRUE(near.observation.obstacle_ahead);
+  EXPECT_TRUE(wary.obstacle_ahead({12, 39.5, 5.25}, Move::forward));
+  EXPECT_FALSE(plain.obstacle_ahead({12, 39.5, 5.25}, Move::forward));
+  // A UAV already within the clearance keeps the radius alone: backing away
+  // is no crash, and flying on into the canopy still is.
+  const SearchState close = at(12, 40.52, 5.25, 1, 1);
+  EXPECT_FALSE(wary.step(close, Move::backward, rng).next_state.crashed);
+  EXPECT_TRUE(wary.step(close, Move::forward, rng).next_state.crashed);
+  // Away from every obstacle the clearance changes nothing.
+  EXPECT_FALSE(wary.step(at(3, 10, 5.25, 1, 1), Move::forward, rng).next_state.crashed);
+  p.settings.clearance = -0.5;
+  EXPECT_EQ(abt::sar::test::error_of([&] { (void)VictimSearchModel(p); }),
+            "settings.clearance: must be >= 0, got -0.5");
+}
+
 TEST(VictimSearch, TerminalAtConfirmationTimeOutOrCrash) {
   const VictimSearchModel model(exact_problem());
   SearchState s = at(5, 5, 16, 50, 50);

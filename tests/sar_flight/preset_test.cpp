@@ -31,6 +31,7 @@ TEST(PlannerPreset, PaperKeepsTheScenariosSettings) {
   EXPECT_TRUE(out.confidence_by_height.points.empty());  // Eq. zeta
   EXPECT_FALSE(out.inspect_from_above);
   EXPECT_EQ(out.inspection_spread, 0.0);  // the footprint prior
+  EXPECT_EQ(out.clearance, 0.0);
 }
 
 TEST(PlannerPreset, RevisedTakesTheDetectorsThresholdAndOutbidsHovering) {
@@ -61,6 +62,12 @@ TEST(PlannerPreset, RevisedTakesTheDetectorsThresholdAndOutbidsHovering) {
   // An inspection starts above its detection, with a prior about it.
   EXPECT_TRUE(rgb.inspect_from_above);
   EXPECT_EQ(rgb.inspection_spread, 1.0);
+  // A metre's clearance from obstacles, or the scenario's if larger.
+  EXPECT_EQ(rgb.clearance, 1.0);
+  abt::sar::Scenario wary = abt::sar::default_scenario();
+  wary.settings.clearance = 2.5;
+  EXPECT_EQ(preset_settings(wary, DetectorProfile::builtin("rgb"), PlannerPreset::revised).clearance,
+            2.5);
   // Nothing else moves.
   SearchSettings same = rgb;
   same.threshold = paper.threshold;

@@ -161,6 +161,7 @@ TEST(Scenario, RejectsBadValuesByKey) {
       {"camera: rgb", "camera: {preset: rgb, focal_length_mm: 0}", "camera.focal_length_mm"},
       {"  discount: 0.95 ", "  discount: 1.5  ", "planner.discount"},
       {"  time_step: 4  ", "  time_step: abc", "planner.time_step: must be a number"},
+      {"  clearance: 0 ", "  clearance: -1", "planner.clearance: must be >= 0"},
       {"  confidence_reading: decreasing", "  confidence_reading: upward", "upward"},
       {"  crash: -50", "  crash: .nan", "reward.crash: must be finite"},
       {"radius: 2.5,", "radius: 0,", "obstacles.cylinders[0].radius: must be positive"},

@@ -85,6 +85,8 @@ void SearchSettings::validate(std::string_view where) const {
   require(finite(yaw), where, "yaw", "must be finite, got " + detail::format_number(yaw));
   require(finite(uav_radius) && uav_radius >= 0.0, where, "uav_radius",
           "must be >= 0, got " + detail::format_number(uav_radius));
+  require(finite(clearance) && clearance >= 0.0, where, "clearance",
+          "must be >= 0, got " + detail::format_number(clearance));
   require(finite(position_noise) && position_noise >= 0.0, where, "position_noise",
           "must be >= 0, got " + detail::format_number(position_noise));
   require(finite(victim_position_noise) && victim_position_noise >= 0.0, where,
@@ -284,7 +286,14 @@ bool VictimSearchModel::obstacle_ahead(const Eigen::Vector3d& uav, Move a,
   const Eigen::Vector3d to = a == Move::sweep && !sweep_length_.empty()
                                  ? sweep_move(uav, sweep_at).setpoint
                                  : uav + displacement(a, uav.z());
-  return problem_.occupancy.path_blocked(uav, to, problem_.settings.uav_radius);
+  return problem_.occupancy.path_blocked(uav, to, keep_off(uav));
+}
+
+double VictimSearchModel::keep_off(const Eigen::Vector3d& from) const {
+  const SearchSettings& set = problem_.settings;
+  if (!(set.clearance > 0.0)) return set.uav_radius;
+  const double wide = set.uav_radius + set.clearance;
+  return problem_.occupancy.collides(from, wide) ? set.uav_radius : wide;
 }
 
 Eigen::Vector3d VictimSearchModel::sweep_point(double at) const {
@@ -481,7 +490,7 @@ VictimSearchModel::State VictimSearchModel::next_state(const State& s, Move a, R
   next.y = target.y();
   next.z = target.z();
   next.crashed =
-      !problem_.occupancy.empty() && problem_.occupancy.path_blocked(here, target, set.uav_radius);
+      !problem_.occupancy.empty() && problem_.occupancy.path_blocked(here, target, keep_off(here));
   next = arrive(next, here, a);
   if (next.detected && set.miss_probability > 0.0 && uniform01(rng) < set.miss_probability) {
     next.detected = false;
@@ -609,6 +618,9 @@ Affected VictimSearchModel::obstacle_affects(const ObstacleFound& change, const 
   const VoxelBlock block = problem_.occupancy.box_voxels(change.box, "ObstacleFound.box");
   const double r = set.uav_radius + contact_slack(problem_.occupancy.resolution());
   const double r2 = r * r;
+  // Moves keep off by up to the clearance more (keep_off()).
+  const double reach = r + set.clearance;
+  const double reach2 = reach * reach;
   const Eigen::Vector3d p{s.x, s.y, s.z};
   // The displacements of the six moves (hover is the point itself).
   const Eigen::Vector3d forward = displacement(Move::forward, s.z);
@@ -623,10 +635,10 @@ Affected VictimSearchModel::obstacle_affects(const ObstacleFound& change, const 
   const bool sweep = !sweep_length_.empty();
   const Eigen::Vector3d sweep_to = sweep ? sweep_move(p, s.sweep_at).setpoint : p;
   const Eigen::Vector3d widen_all = Eigen::Vector3d::Constant(margin);
-  const bool near_moves = box_distance2(p - all, p + all, block.min, block.max) <= r2;
+  const bool near_moves = box_distance2(p - all, p + all, block.min, block.max) <= reach2;
   const bool near_sweep =
       sweep && box_distance2(p.cwiseMin(sweep_to) - widen_all, p.cwiseMax(sweep_to) + widen_all,
-                             block.min, block.max) <= r2;
+                             block.min, block.max) <= reach2;
   if (!near_moves && !near_sweep) return Affected::none;
 
   // Every arrival here flies a path that ends within the radius: a crash.
@@ -634,13 +646,13 @@ Affected VictimSearchModel::obstacle_affects(const ObstacleFound& change, const 
   const std::array<Eigen::Vector3d, 7> moves = {forward, -forward, right,        -right,
                                                  climb,   -climb,   sweep_to - p};
   // Whether some move's segment, its bounding box widened by `widening`,
-  // comes within r of the block.
+  // comes within reach of the block.
   const auto reaches = [&](double widening) {
     const Eigen::Vector3d widen = Eigen::Vector3d::Constant(widening);
     for (const Eigen::Vector3d& d : moves) {
       const Eigen::Vector3d end = p + d;
       if (box_distance2(p.cwiseMin(end) - widen, p.cwiseMax(end) + widen, block.min, block.max) <=
-          r2) {
+          reach2) {
         return true;
       }
     }

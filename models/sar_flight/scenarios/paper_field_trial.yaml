@@ -59,6 +59,7 @@ planner:
   max_time: 600          # t_max
   heading_deg: 0         # compass heading of the UAV (constant)
   uav_radius: 0.35       # collision radius (Holybro X500: 0.41 m frame)
+  clearance: 0           # the planner's margin beyond it, m (the revised preset: at least 1)
   position_noise: 0.1    # sd of an executed move, per axis
   victim_position_noise: 0.5   # sd of the victim position estimate
   confidence_noise: 0.1  # sd of the confidence, for particle weighting

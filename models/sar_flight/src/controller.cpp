@@ -405,7 +405,8 @@ class FlightController::Loop {
     Eigen::Vector3d from = guard_.apply(*pose_now_).setpoint;
     if (over) {
       const Eigen::Vector3d above = guard_.limit({over->x(), over->y(), from.z()});
-      if (!scenario_.occupancy.path_blocked(from, above, scenario_.settings.uav_radius)) {
+      const SearchSettings& set = scenario_.settings;
+      if (!scenario_.occupancy.path_blocked(from, above, set.uav_radius + set.clearance)) {
         from = guard_.apply(above).setpoint;
       }
     }

@@ -17,6 +17,12 @@ namespace {
 // docs/SAR.md); a metre covers that with room for a worse GNSS.
 constexpr double kInspectionSpread = 1.0;
 
+// The revised preset's least clearance from obstacles (m) beyond the UAV's
+// radius: the shipped scenarios' GNSS error is 0.6 m sd per axis, so a
+// reported position lies within 1 m of the truth towards an obstacle in 95 %
+// of the steps; the autopilot's lag adds to it.
+constexpr double kClearance = 1.0;
+
 }  // namespace
 
 std::string_view to_string(PlannerPreset preset) {
@@ -56,6 +62,7 @@ SearchSettings preset_settings(const Scenario& scenario, const DetectorProfile& 
   out.offboard_inspections = true;
   out.inspect_from_above = true;
   out.inspection_spread = kInspectionSpread;
+  out.clearance = std::max(out.clearance, kClearance);
   out.miss_probability = detector.miss_probability;
   out.confidence_by_height = detector.planner_confidence;
   return out;

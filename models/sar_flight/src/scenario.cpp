@@ -128,7 +128,7 @@ Camera read_camera(const Field& f) {
 void read_planner(const Field& f, Scenario& out) {
   f.only_keys({"z_min", "z_max", "climb_step", "overlap", "threshold", "zeta_min",
                "confidence_reading", "discount", "time_step", "max_time", "heading_deg",
-               "uav_radius", "position_noise", "victim_position_noise", "confidence_noise",
+               "uav_radius", "clearance", "position_noise", "victim_position_noise", "confidence_noise",
                "position_bucket", "victim_bucket", "confidence_bucket", "footprint_cell"});
   SearchSettings& s = out.settings;
   f.number_into("z_min", s.z_min, non_negative, "must be >= 0");
@@ -154,6 +154,7 @@ void read_planner(const Field& f, Scenario& out) {
   f.number_into("heading_deg", heading, any, "");
   s.yaw = -heading * std::numbers::pi / 180.0;  // compass (clockwise) to counter-clockwise
   f.number_into("uav_radius", s.uav_radius, non_negative, "must be >= 0");
+  f.number_into("clearance", s.clearance, non_negative, "must be >= 0");
   f.number_into("position_noise", s.position_noise, non_negative, "must be >= 0");
   f.number_into("victim_position_noise", s.victim_position_noise, non_negative, "must be >= 0");
   f.number_into("confidence_noise", s.confidence_noise, positive, "must be positive");

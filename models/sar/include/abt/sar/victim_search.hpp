@@ -141,6 +141,12 @@ struct SearchSettings {
   double max_time = 600.0;      ///< t_max (s)
   double yaw = 0.0;             ///< UAV yaw (rad, counter-clockwise; constant: no heading actions)
   double uav_radius = 0.35;     ///< collision radius (m): half the X500's 0.41 m frame plus margin
+  /// The margin (m) the planner's model keeps from obstacles beyond
+  /// uav_radius: a move that brings an obstacle within uav_radius +
+  /// clearance is a crash in the model, unless it starts that close already
+  /// (then uav_radius alone, so that the way out is not a crash too). The
+  /// simulated vehicle crashes at uav_radius. 0 (the paper's): none.
+  double clearance = 0.0;
   double position_noise = 0.1;  ///< sd of the executed move, per axis (m)
   double victim_position_noise = 0.5;  ///< sd of the victim position estimate, per axis (m)
   double confidence_noise = 0.1;       ///< sd of o_zeta in observation_likelihood
@@ -317,10 +323,11 @@ class VictimSearchModel {
   /// (no allocation; a few dozen flops):
   /// - an obstacle: `deleted` if s is not crashed and its UAV is within
   ///   uav_radius of the new voxels; `observation` if s is not crashed and
-  ///   some action's full displacement from it comes within uav_radius (the
-  ///   obstacle flag of an arrival in s); `transition | reward` if s is not
-  ///   terminal and some action's path from it, widened by 8 sd of the
-  ///   position noise, comes within uav_radius (a crash, paid r_crash);
+  ///   some action's full displacement from it comes within uav_radius +
+  ///   clearance (the obstacle flag of an arrival in s); `transition |
+  ///   reward` if s is not terminal and some action's path from it, widened
+  ///   by 8 sd of the position noise, comes within uav_radius + clearance (a
+  ///   crash, paid r_crash);
   /// - ground seen: for a state not terminal by its own flags and time,
   ///   `transition | heuristic` if the seen map now covers the area (the state
   ///   is terminal now), else `reward` if some action's next footprint (one
@@ -392,7 +399,8 @@ class VictimSearchModel {
   [[nodiscard]] Footprint footprint_at(const Eigen::Vector3d& uav) const;
   /// o_obs: whether flying `a` from `uav` (the move's full displacement,
   /// geofence aside; a sweep's segment to sweep_move(uav, sweep_at)) would
-  /// bring an obstacle within the UAV's radius.
+  /// bring an obstacle within the UAV's radius and the clearance
+  /// (keep_off(uav)).
   [[nodiscard]] bool obstacle_ahead(const Eigen::Vector3d& uav, Move a,
                                     double sweep_at = 0.0) const;
   [[nodiscard]] bool inside_area(const Eigen::Vector2d& point) const;
@@ -427,6 +435,9 @@ class VictimSearchModel {
   void add_seen(const GroundSeen& change);
   [[nodiscard]] Affected obstacle_affects(const ObstacleFound& change, const State& s) const;
   [[nodiscard]] Affected seen_affects(const GroundSeen& change, const State& s) const;
+  /// How far a move from `from` keeps off obstacles: uav_radius +
+  /// clearance, or uav_radius alone where `from` is that close already.
+  [[nodiscard]] double keep_off(const Eigen::Vector3d& from) const;
   /// Whether the UAV at `p` is clear of every obstacle, with the margin of
   /// the change tests.
   [[nodiscard]] bool clear_at(const Eigen::Vector3d& p) const;

@@ -6,7 +6,7 @@
 /// - `paper`: the planner's settings exactly as the scenario gives them (the
 ///   shipped field trial gives Sandino et al.'s Tab. initial_conds and
 ///   reward_vars), so that the paper's tables can be reproduced;
-/// - `revised` (the default): the same, with ten changes:
+/// - `revised` (the default): the same, with eleven changes:
 ///   - the confirmation threshold zeta is the detector's own
 ///     (`DetectorProfile::confirmation_threshold`): the share of a step's
 ///     frames that its payload delivers over a victim in view in the
@@ -47,6 +47,9 @@
 ///     axis (`inspection_spread`), where the paper's spreads the victim
 ///     over the whole footprint (7 x 5 m at 16 m) and the planner spent
 ///     steps looking for a victim the detection had already placed;
+///   - the planner's model keeps at least 1 m of clearance from obstacles
+///     beyond the UAV's radius (`SearchSettings::clearance`), for the GNSS
+///     error between where the UAV reports itself and where it is;
 ///   - the solver pairs its root episodes (`PlannerBudget::paired_root`,
 ///     set by preset_budget below): every action's k-th episode starts from
 ///     the same particle with the same random draws, so that a detour off
