@@ -33,10 +33,15 @@
 /// - `double observation_likelihood(const State& next, const Action&,
 ///   const Observation&) const`: p(o | a, s'), used to weight particles when
 ///   rejection sampling fails (continuous observations).
+/// - `std::optional<Action> default_action(const State&) const`: the action
+///   to take unless the search shows another to be better (with
+///   `SolverOptions::paired_root`; see `default_margin`). Like `actions()`,
+///   it must depend only on the history; nothing: no default there.
 
 #include <concepts>
 #include <cstddef>
 #include <functional>
+#include <optional>
 #include <ranges>
 #include <span>
 #include <type_traits>
@@ -149,6 +154,11 @@ concept HasObservationLikelihood =
                                  const typename M::Action& a, const typename M::Observation& o) {
       { m.observation_likelihood(s, a, o) } -> std::convertible_to<double>;
     };
+
+template <class M>
+concept HasDefaultAction = HasModelTypes<M> && requires(const M& m, const typename M::State& s) {
+  { m.default_action(s) } -> std::same_as<std::optional<typename M::Action>>;
+};
 
 /// The type observations are grouped by: the model's key when it offers one,
 /// else the observation itself.

@@ -115,6 +115,14 @@ struct SolverOptions {
   /// so that the actions' means differ by what the actions do more than by
   /// the particles they happened to draw (docs/MODELS.md).
   bool paired_root = false;
+  /// With paired_root, for a model with `default_action()`: best_action()
+  /// keeps the default unless another root action's mean return over the
+  /// paired episodes both had exceeds the default's by more than this many
+  /// standard errors of the mean difference (a one-sided test; must be
+  /// finite and >= 0; 0 takes any action that did better on those
+  /// episodes). Without paired_root or a default, best_action() is the
+  /// highest mean.
+  double default_margin = 2.0;
 };
 
 enum class ImproveStatus {
@@ -246,8 +254,13 @@ class Solver {
 
   /// The root action with the highest mean return, or nothing when no episode
   /// has tried any action yet (an empty or terminal belief, or no budget).
+  /// With paired_root and a model's default action at the root: the default,
+  /// unless the paired comparison shows another better (default_margin).
+  /// Throws abt::ModelError if the default is not among the root's actions.
   [[nodiscard]] std::optional<Action> best_action() const {
-    const std::uint32_t best = tree().best_root_action_node();
+    std::uint32_t best = kNone;
+    if constexpr (HasDefaultAction<Model>) best = default_choice();
+    if (best == kNone) best = tree().best_root_action_node();
     if (best == kNone) return std::nullopt;
     return tree().actions[best];
   }
@@ -420,6 +433,24 @@ class Solver {
   Tree& tree() { return search_.tree; }
   const Tree& tree() const { return search_.tree; }
 
+  /// The root action node of default_margin's rule, or kNone where it does
+  /// not apply (no paired_root, no default, too few paired episodes).
+  std::uint32_t default_choice() const
+    requires HasDefaultAction<Model>
+  {
+    const auto& root = tree().beliefs[Tree::kRoot];
+    if (!options_.paired_root || root.first_action == kNone || tree().histories.empty()) {
+      return kNone;
+    }
+    const std::optional<Action> preferred = search_.model.default_action(tree().root_state(0));
+    if (!preferred) return kNone;
+    for (std::uint32_t i = root.first_action; i < root.first_action + root.n_actions; ++i) {
+      if (tree().actions[i] == *preferred) return search_.paired_choice(i, options_.default_margin);
+    }
+    detail::raise<ModelError>(
+        "abt::Solver: the model's default_action() is not among the root's actions()");
+  }
+
   static void validate(const SolverOptions& o) {
     auto bad = [](const std::string& what) {
       detail::raise<InvalidArgument>("abt::SolverOptions: " + what);
@@ -432,6 +463,10 @@ class Solver {
     if (!(o.discount_cutoff >= 0.0 && o.discount_cutoff < 1.0)) {
       bad("discount_cutoff is " + detail::format_number(o.discount_cutoff) +
           "; it must be in [0, 1)");
+    }
+    if (!(o.default_margin >= 0.0) || !std::isfinite(o.default_margin)) {
+      bad("default_margin is " + detail::format_number(o.default_margin) +
+          "; it must be finite and >= 0");
     }
     if (o.initial_particles == 0) bad("initial_particles is 0; it must be at least 1");
     if (o.replenish_attempts_per_particle == 0) {

@@ -348,6 +348,62 @@ TEST(PairedRoot, StillFindsTheBestAction) {
   EXPECT_EQ(solver.best_action(), 2);  // two peeks said 1: guess 1
 }
 
+// Tickets after 1 + 300 episodes, round robin, paired unless told.
+Solver<abt::testing::Tickets> played(abt::testing::Tickets tickets, std::uint64_t seed,
+                                     double margin = 2.0, bool paired = true) {
+  SolverOptions o = seeded(seed);
+  o.exploration = 1e9;
+  o.paired_root = paired;
+  o.default_margin = margin;
+  Solver<abt::testing::Tickets> solver(tickets, o);
+  solver.improve(Budget::episodes(301));
+  return solver;
+}
+
+int highest_mean(const Solver<abt::testing::Tickets>& solver) {
+  const auto actions = solver.root_actions();
+  return std::ranges::max(actions, {}, &Solver<abt::testing::Tickets>::ActionValue::mean_return).action;
+}
+
+TEST(DefaultAction, KeptUnlessAnotherIsSurelyBetter) {
+  // Ticket 1 is no better than the default, but its spread makes its mean
+  // the higher one in about half of the seeds. A one-sided test at two
+  // standard errors takes it in about 2.3 % of them; at none, whenever it
+  // did better on the paired draws.
+  int noisy_highest = 0;
+  int left_at_two = 0;
+  int left_at_zero = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const auto solver = played({.offer_better = false}, seed);
+    if (highest_mean(solver) == 1) ++noisy_highest;
+    if (solver.best_action() != 0) ++left_at_two;
+    if (played({.offer_better = false}, seed, 0.0).best_action() != 0) ++left_at_zero;
+  }
+  EXPECT_GE(noisy_highest, 5);
+  EXPECT_LE(left_at_two, 2);
+  EXPECT_GE(left_at_zero, 5);
+}
+
+TEST(DefaultAction, LeftForAnActionSurelyBetter) {
+  // 0.5 more on every pair of draws: beyond any margin.
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    EXPECT_EQ(played({}, seed).best_action(), 2) << "seed " << seed;
+    EXPECT_EQ(played({}, seed, 10.0).best_action(), 2) << "seed " << seed;
+  }
+}
+
+TEST(DefaultAction, OnlyWithPairedRoot) {
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    const auto solver = played({}, seed, 2.0, false);
+    EXPECT_EQ(solver.best_action(), highest_mean(solver)) << "seed " << seed;
+  }
+}
+
+TEST(DefaultAction, ADefaultOutsideTheActionsIsAModelError) {
+  const auto solver = played({.offer_better = false, .default_ticket = 2}, 3);
+  EXPECT_THROW((void)solver.best_action(), abt::ModelError);
+}
+
 TEST(Budget, RunsExactlyTheEpisodesAsked) {
   Solver<Coin> solver(Coin{}, seeded(15));
   const auto result = solver.improve(Budget::episodes(37));
@@ -447,6 +503,11 @@ TEST(Options, InvalidValuesAreRefusedByName) {
   o = {};
   o.exploration = -0.1;
   EXPECT_NE(message(o).find("exploration is -0.1;"), std::string::npos) << message(o);
+  o = {};
+  o.default_margin = -1.0;
+  EXPECT_NE(message(o).find("default_margin is -1;"), std::string::npos) << message(o);
+  o.default_margin = std::nan("");
+  EXPECT_NE(message(o).find("default_margin"), std::string::npos) << message(o);
   o = {};
   o.leaf = abt::LeafValuation::heuristic;  // Coin has no heuristic
   EXPECT_NE(message(o).find("heuristic"), std::string::npos);

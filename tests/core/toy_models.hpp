@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -140,6 +141,35 @@ struct Lottery {
   Step<State, Observation> step(const State& s, const Action& a, Rng& rng) const {
     if (a == 4) return {s, 0, 0.0, false};
     return {-1, 0, static_cast<double>(s) + uniform01(rng), true};
+  }
+};
+
+/// Lottery tickets with a default: ticket 0 pays its draw s + u; ticket 1
+/// pays the same on average with a spread of its own (300 wide); ticket 2,
+/// when offered, pays exactly 0.5 more than ticket 0 on the same draw. The
+/// draws s (0..999) dwarf that 0.5 unless the tickets are compared on the
+/// same draws.
+struct Tickets {
+  using State = int;
+  using Action = int;
+  using Observation = int;
+
+  bool offer_better = true;
+  int default_ticket = 0;
+
+  double discount() const { return 0.95; }
+  State sample_initial_state(Rng& rng) const { return static_cast<int>(uniform_index(rng, 1000)); }
+  bool is_terminal(const State& s) const { return s < 0; }
+  std::span<const Action> actions(const State&) const {
+    static constexpr std::array<Action, 3> kActions{0, 1, 2};
+    return std::span<const Action>(kActions).first(offer_better ? 3 : 2);
+  }
+  std::optional<Action> default_action(const State&) const { return default_ticket; }
+  Step<State, Observation> step(const State& s, const Action& a, Rng& rng) const {
+    double pay = static_cast<double>(s) + uniform01(rng);
+    if (a == 1) pay += 300.0 * (uniform01(rng) - 0.5);
+    if (a == 2) pay += 0.5;
+    return {-1, 0, pay, true};
   }
 };
 

@@ -1,10 +1,12 @@
 // The sweep action (a survey path in the problem): the survey flown on at
 // z_max sweep_step metres a step, a victim seen anywhere on the way, the
 // particles that agree with such a detection, a heuristic that follows the
-// path, and the change flags that reach as far as a sweep flies.
+// path, the default it is while the path goes on, and the change flags that
+// reach as far as a sweep flies.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 #include <vector>
 
 #include "abt/errors.hpp"
@@ -57,6 +59,20 @@ TEST(SarSweep, OnlyAProblemWithAPathHasTheAction) {
   EXPECT_THROW((void)without.sweep_move({2.0, 2.0, 16.0}, 0.0), abt::LogicError);
   // Its setpoint depends on the path flown, which a position does not tell.
   EXPECT_FALSE(with.setpoint({2.0, 2.0, 16.0}, Move::sweep).allFinite());
+}
+
+TEST(SarSweep, IsTheDefaultWhileThePathGoesOnAndNothingIsDetected) {
+  SearchProblem plain = swept_problem();
+  plain.sweep.clear();
+  EXPECT_EQ(VictimSearchModel(plain).default_action({}), std::nullopt);
+  const VictimSearchModel model(swept_problem());
+  SearchState s = uav_at(2.0, 10.0, 16.0, 8.0, {20.0, 30.0});
+  EXPECT_EQ(model.default_action(s), Move::sweep);
+  s.detected = true;
+  EXPECT_EQ(model.default_action(s), std::nullopt);
+  s.detected = false;
+  s.sweep_at = model.sweep_length();
+  EXPECT_EQ(model.default_action(s), std::nullopt);
 }
 
 TEST(SarSweep, FliesThePathOnAtZMaxAndHoldsAtItsEnd) {

@@ -241,8 +241,9 @@ class BeliefTree {
 
   /// Adds (`sign` +1) or takes away (-1) the discounted returns of the episode
   /// whose entries are first..last to the action nodes it took; the leaf value
-  /// is the last entry's reward.
-  void accumulate(std::uint32_t first, std::uint32_t last, int sign, double discount) {
+  /// is the last entry's reward. Returns the episode's discounted return
+  /// from its first entry.
+  double accumulate(std::uint32_t first, std::uint32_t last, int sign, double discount) {
     double g = entries[last].reward;
     for (std::uint32_t i = last; i-- > first;) {
       const Entry& e = entries[i];
@@ -262,6 +263,7 @@ class BeliefTree {
         --node.visits;
       }
     }
+    return g;
   }
 
   /// Every node's statistics from the stored episodes alone.

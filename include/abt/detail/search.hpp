@@ -20,6 +20,7 @@
 /// (`abt::Solver` in abt/solver.hpp, replenishment, repair) share it, and the
 /// solver keeps it private, so it is no part of the API.
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -134,7 +135,12 @@ struct Search {
         Rng& b;
         ~Restore() { std::swap(a, b); }
       } restore{rng, stream};
-      descend(std::move(s), an);
+      const std::size_t k = paired_index(an);
+      const double g = descend(std::move(s), an);
+      // Kept only while every earlier paired episode of the action was (an
+      // episode the model threw in leaves a gap, after which nothing pairs).
+      auto& returns = paired_returns[an - tree.beliefs[kRoot].first_action];
+      if (returns.size() == k) returns.push_back(g);
       return;
     }
     descend(start != nullptr    ? *start
@@ -144,8 +150,9 @@ struct Search {
   }
 
   /// The episode from root state `s`; `root_action`: the root's action node
-  /// to take first (kNone: by UCB1, as at every other node).
-  void descend(State s, std::uint32_t root_action) {
+  /// to take first (kNone: by UCB1, as at every other node). Returns the
+  /// episode's discounted return from the root.
+  double descend(State s, std::uint32_t root_action) {
     const std::uint32_t first = Tree::index(tree.entries.size());
     tree.histories.push_back(first);
     tree.push_entry(s, kRoot);
@@ -175,7 +182,7 @@ struct Search {
       b = child;
     }
     tree.entries.back().reward = leaf;
-    tree.accumulate(first, Tree::index(tree.entries.size() - 1), +1, discount);
+    return tree.accumulate(first, Tree::index(tree.entries.size() - 1), +1, discount);
   }
 
   /// The value a new leaf at `s`, `depth` steps below the root, starts with.
@@ -196,7 +203,46 @@ struct Search {
 
   /// Forgets the shared order of the root's particles (the root's particles
   /// changed: a new root, replenished or repaired histories).
-  void root_changed() { root_order.clear(); }
+  void root_changed() {
+    root_order.clear();
+    paired_returns.clear();
+  }
+
+  /// The root action node that the paired comparison picks with `fallback`
+  /// (a root action node) as the default: another root action takes its
+  /// place only if, over the paired episodes both had (the same particles
+  /// and random streams), its mean return exceeds the default's by more
+  /// than `margin` standard errors of the mean difference; the largest such
+  /// excess wins. kNone when the default has had fewer than two paired
+  /// episodes.
+  std::uint32_t paired_choice(std::uint32_t fallback, double margin) const {
+    const std::uint32_t first = tree.beliefs[kRoot].first_action;
+    const std::size_t d = fallback - first;
+    if (d >= paired_returns.size() || paired_returns[d].size() < 2) return kNone;
+    const std::vector<double>& base = paired_returns[d];
+    std::uint32_t best = fallback;
+    double best_excess = 0.0;
+    for (std::size_t i = 0; i < paired_returns.size(); ++i) {
+      const std::size_t m = std::min(paired_returns[i].size(), base.size());
+      if (i == d || m < 2) continue;
+      double sum = 0.0;
+      double squares = 0.0;
+      for (std::size_t k = 0; k < m; ++k) {
+        const double diff = paired_returns[i][k] - base[k];
+        sum += diff;
+        squares += diff * diff;
+      }
+      const double n = static_cast<double>(m);
+      const double mean = sum / n;
+      const double variance = std::max(0.0, (squares - n * mean * mean) / (n - 1.0));
+      const double excess = mean - margin * std::sqrt(variance / n);
+      if (excess > best_excess) {
+        best_excess = excess;
+        best = first + Tree::index(i);
+      }
+    }
+    return best;
+  }
 
  private:
   /// The particles' order that paired_root draws from: a random permutation
@@ -206,6 +252,10 @@ struct Search {
   /// The root actions' visits at the first paired draw (a kept subtree's),
   /// which the pairing counts from.
   std::vector<std::uint32_t> root_base;
+  /// Each root action's paired returns (the discounted return from the
+  /// root), in pairing order: the k-th of every action shares its particle
+  /// and stream with the k-th of the others.
+  std::vector<std::vector<double>> paired_returns;
 
   State sample_root_state() { return tree.root_state(uniform_index(rng, tree.histories.size())); }
 
@@ -222,6 +272,7 @@ struct Search {
       root_salt = rng();
       const auto& root = tree.beliefs[kRoot];
       root_base.resize(root.n_actions);
+      paired_returns.assign(root.n_actions, {});
       for (std::uint32_t i = 0; i < root.n_actions; ++i) {
         root_base[i] = tree.action_nodes[root.first_action + i].visits;
       }

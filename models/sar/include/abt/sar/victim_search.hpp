@@ -41,6 +41,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -294,6 +295,17 @@ class VictimSearchModel {
   [[nodiscard]] std::span<const Move> actions(const State&) const {
     if (sweep_length_.empty()) return kMoves;
     return kMovesWithSweep;
+  }
+  /// The survey's next stretch, while the problem has a survey path that s
+  /// has not flown to its end and nothing is detected: the planner leaves
+  /// the survey only where its search shows a detour to be better
+  /// (SolverOptions::default_margin; docs/SAR.md, "The survey as the
+  /// default"). Nothing otherwise.
+  [[nodiscard]] std::optional<Move> default_action(const State& s) const {
+    if (sweep_length_.empty() || s.detected || s.sweep_at >= sweep_length_.back()) {
+      return std::nullopt;
+    }
+    return Move::sweep;
   }
   /// {next_state, observe, reward}, draw for draw.
   [[nodiscard]] Step<State, Observation> step(const State& s, Move a, Rng& rng) const;
