@@ -7,6 +7,8 @@
 
 #include <cmath>
 #include <memory>
+#include <set>
+#include <utility>
 #include <vector>
 
 #include "abt/errors.hpp"
@@ -455,11 +457,14 @@ TEST(VictimSearch, GeneratedParticlesAgreeWithTheObservation) {
 }
 
 TEST(VictimSearch, NoDetectionKeepsTheBeliefsVictimsWhereTheCameraDidNotLook) {
-  // Half the belief under the camera at (4, 3.1, 16), half far off. Without
-  // a miss, a step without a detection leaves only the far half; with a
-  // quarter of the steps over the victim missed, the near half keeps its
-  // posterior share, 0.5 * 0.25 / (0.5 * 0.25 + 0.5) = 0.2.
+  // An inspection's prior (the footprint about a detection): the victims
+  // come from the belief. Half of it under the camera at (4, 3.1, 16), half
+  // far off. Without a miss, a step without a detection leaves only the far
+  // half; with a quarter of the steps over the victim missed, the near half
+  // keeps its posterior share, 0.5 * 0.25 / (0.5 * 0.25 + 0.5) = 0.2.
   SearchProblem p = exact_problem();
+  p.prior.kind = abt::sar::VictimPrior::Kind::footprint;
+  p.prior.footprint_at = {4.0, 3.1, 16.0};
   abt::Rng rng(21);
   SearchState near = at(4, 3.1, 16, 5, 4);
   SearchState far = at(4, 3.1, 16, 20, 50);
@@ -484,6 +489,49 @@ TEST(VictimSearch, NoDetectionKeepsTheBeliefsVictimsWhereTheCameraDidNotLook) {
   p.settings.miss_probability = 0.25;
   // Standard error sqrt(0.2 * 0.8 / 4000) = 0.0063; allow four of them.
   EXPECT_NEAR(share_near(VictimSearchModel(p)), 0.2, 0.026);
+}
+
+TEST(VictimSearch, NoDetectionOverTheAreaDrawsTheVictimAfreshFromTheSeenMap) {
+  // The search's prior (the area): the victim is static, so its belief is
+  // what the seen map leaves of the prior, however few states the previous
+  // belief held. Two previous states; ground seen at (12, 40) keeps a
+  // victim with the miss probability, 0.25, against unseen ground of the
+  // same shape at (12, 20); the camera's footprint now, at (4, 3.1), keeps
+  // none without a miss.
+  SearchProblem p = exact_problem();
+  p.settings.miss_probability = 0.25;
+  VictimSearchModel model(p);
+  const abt::sar::Footprint looked = model.footprint_at({12.0, 40.0, 16.0});
+  const abt::sar::Footprint unseen = model.footprint_at({12.0, 20.0, 16.0});
+  model.apply_change(abt::sar::GroundSeen{looked});
+  abt::Rng rng(24);
+  const std::vector<SearchState> previous{at(4, 3.1, 16, 5, 4), at(4, 3.1, 16, 20, 50)};
+  abt::sar::SearchObservation nothing;
+  nothing.x = 4.0;
+  nothing.y = 3.1;
+  nothing.z = 16.0;
+  constexpr std::size_t kCount = 20000;
+  const auto made = model.generate_particles(previous, Move::hover, nothing, kCount, rng);
+  ASSERT_EQ(made.size(), kCount);
+  std::set<std::pair<double, double>> distinct;
+  double in_looked = 0.0;
+  double in_unseen = 0.0;
+  double under_camera = 0.0;
+  const abt::sar::Footprint camera = model.footprint_at({4.0, 3.1, 16.0});
+  for (const SearchState& s : made) {
+    EXPECT_FALSE(s.detected);
+    distinct.insert({s.victim_x, s.victim_y});
+    in_looked += looked.contains({s.victim_x, s.victim_y}) ? 1.0 : 0.0;
+    in_unseen += unseen.contains({s.victim_x, s.victim_y}) ? 1.0 : 0.0;
+    under_camera += camera.contains({s.victim_x, s.victim_y}) ? 1.0 : 0.0;
+  }
+  EXPECT_GT(distinct.size(), kCount - 10);
+  // About 1.4 % of the draws in the unseen footprint (280); the ratio's
+  // standard error is about 0.25 sqrt(1/70 + 1/280) = 0.033: allow three.
+  ASSERT_GT(in_unseen, 150.0);
+  EXPECT_NEAR(in_looked / in_unseen, 0.25, 0.1);
+  // Under the camera: kept only with the miss probability.
+  EXPECT_NEAR(under_camera / in_unseen, 0.25, 0.1);
 }
 
 TEST(VictimSearch, MissesTheVictimUnderTheCameraAtTheMissProbability) {

@@ -946,9 +946,13 @@ std::vector<VictimSearchModel::State> VictimSearchModel::generate_particles(
         placed = sees(from, to, a, {s.victim_x, s.victim_y});
         continue;
       }
-      // No detection: the victim of a previous particle (a fresh draw from
-      // the prior without one), kept where the camera did not look, and
-      // where it did with the chance of a missed detection.
+      // No detection: over the area (the search's prior), a fresh draw from
+      // what the seen map leaves of the prior: the victim is static, so that
+      // is its belief, and copies of a few previous particles would narrow
+      // it step by step until ground never seen holds none. Otherwise (an
+      // inspection) the victim of a previous particle (a fresh draw from the
+      // prior without one). Either is kept where the camera did not look,
+      // and where it did with the chance of a missed detection.
       const State& donor =
           t == 0 || previous.empty() ? base : previous[uniform_index(rng, previous.size())];
       s.victim_present = donor.victim_present;
@@ -958,9 +962,9 @@ std::vector<VictimSearchModel::State> VictimSearchModel::generate_particles(
         placed = true;
         continue;
       }
-      const Eigen::Vector2d v = previous.empty()
-                                    ? sample_victim(rng)
-                                    : Eigen::Vector2d(donor.victim_x, donor.victim_y);
+      const bool fresh = previous.empty() || problem_.prior.kind == VictimPrior::Kind::area;
+      const Eigen::Vector2d v =
+          fresh ? sample_victim(rng) : Eigen::Vector2d(donor.victim_x, donor.victim_y);
       s.victim_x = v.x();
       s.victim_y = v.y();
       placed = !sees(from, to, a, v);

@@ -372,10 +372,11 @@ class VictimSearchModel {
   [[nodiscard]] double observation_likelihood(const State& next, Move a,
                                               const Observation& o) const;
   /// States that agree with `o`: the UAV at the reported position, and the
-  /// victim at the reported estimate (a detection); without a detection, the
-  /// victim of a state of `previous` where the camera did not look on the
-  /// way (where it did, kept with the miss probability), or absent; drawn
-  /// from the prior only when `previous` is empty.
+  /// victim at the reported estimate (a detection); without a detection, a
+  /// victim where the camera did not look on the way (where it did, kept
+  /// with the miss probability), or absent: under the area prior drawn
+  /// afresh from what the seen map leaves of it, under the others taken
+  /// from a state of `previous` (from the prior when `previous` is empty).
   [[nodiscard]] std::vector<State> generate_particles(std::span<const State> previous, Move a,
                                                       const Observation& o, std::size_t count,
                                                       Rng& rng) const;
