@@ -62,6 +62,7 @@ struct Options {
   double step_wall_ms = 0.0;
   double boot_wall_ms = 0.0;
   double exploration = PlannerBudget{}.exploration;
+  double default_margin = PlannerBudget{}.default_margin;
   std::size_t max_depth = PlannerBudget{}.max_depth;
   std::size_t threads = 0;
   std::vector<std::size_t> particle_steps;
@@ -108,6 +109,7 @@ MissionSettings mission_settings(const Options& o, Scenario& scenario) {
   s.planner.step_wall = std::chrono::milliseconds(std::llround(o.step_wall_ms));
   s.planner.boot_wall = std::chrono::milliseconds(std::llround(o.boot_wall_ms));
   s.planner.exploration = o.exploration;
+  s.planner.default_margin = o.default_margin;
   s.planner.max_depth = o.max_depth;
   s.particle_steps = o.particle_steps;
   if (o.inspection_steps) s.max_inspection_steps = *o.inspection_steps;
@@ -461,6 +463,10 @@ int main(int argc, char** argv) {
     cmd->add_option("--boot-ms", o.boot_wall_ms,
                     "Boot planning against the wall clock (ms) instead");
     cmd->add_option("--exploration", o.exploration, "UCB exploration constant")
+        ->capture_default_str();
+    cmd->add_option("--default-margin", o.default_margin,
+                    "Offboard: standard errors by which a move must beat the survey's next "
+                    "stretch in the paired episodes for the planner to leave the survey")
         ->capture_default_str();
     cmd->add_option("--max-depth", o.max_depth,
                     "Planning horizon: planner steps an episode looks ahead before the "

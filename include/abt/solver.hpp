@@ -118,11 +118,11 @@ struct SolverOptions {
   /// With paired_root, for a model with `default_action()`: best_action()
   /// keeps the default unless another root action's mean return over the
   /// paired episodes both had exceeds the default's by more than this many
-  /// standard errors of the mean difference (a one-sided test; must be
-  /// finite and >= 0; 0 takes any action that did better on those
-  /// episodes). Without paired_root or a default, best_action() is the
-  /// highest mean.
-  double default_margin = 2.0;
+  /// standard errors of the mean difference (a one-sided test per action,
+  /// 0.13 % by luck at 3; must be finite and >= 0; 0 takes any action that
+  /// did better on those episodes). Without paired_root or a default,
+  /// best_action() is the highest mean.
+  double default_margin = 3.0;
 };
 
 enum class ImproveStatus {

@@ -46,6 +46,10 @@ if(TARGET sar-mission)
   add_test(NAME examples.sar_mission.bad_preset COMMAND sar-mission run --preset best)
   set_tests_properties(examples.sar_mission.bad_preset PROPERTIES
     PASS_REGULAR_EXPRESSION "--preset: best not in \\{revised,paper\\}")
+  add_test(NAME examples.sar_mission.bad_default_margin
+    COMMAND sar-mission run --mode offboard --default-margin -1)
+  set_tests_properties(examples.sar_mission.bad_default_margin PROPERTIES
+    PASS_REGULAR_EXPRESSION "mission\\.planner\\.default_margin: must be >= 0, got -1")
   add_test(NAME examples.sar_mission.bad_mode COMMAND sar-mission run --mode survey)
   set_tests_properties(examples.sar_mission.bad_mode PROPERTIES
     PASS_REGULAR_EXPRESSION "unknown flight mode \"survey\"")

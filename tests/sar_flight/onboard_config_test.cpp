@@ -44,7 +44,8 @@ TEST(OnboardConfig, ReadsEveryKeyAndKeepsTheDefaultsOfTheRest) {
 mode: offboard
 detector: thermal
 seed: 42
-planner: {boot_episodes: 1000, step_episodes: 150, particles: 200, paired_root: false}
+planner: {boot_episodes: 1000, step_episodes: 150, particles: 200, paired_root: false,
+          default_margin: 1.5}
 hybrid: {max_inspection_steps: 12, end_at_confirmation: true}
 onboard: {step_deadline_ms: 800, tick: 0.05, max_pose_age: 0.3, guard_margin: 1.0}
 )",
@@ -58,6 +59,8 @@ onboard: {step_deadline_ms: 800, tick: 0.05, max_pose_age: 0.3, guard_margin: 1.
   EXPECT_EQ(c.settings.flight.planner.max_depth, abt::sar::PlannerBudget{}.max_depth);
   EXPECT_FALSE(c.settings.flight.planner.paired_root);
   EXPECT_TRUE(abt::sar::PlannerBudget{}.paired_root);
+  EXPECT_DOUBLE_EQ(c.settings.flight.planner.default_margin, 1.5);
+  EXPECT_DOUBLE_EQ(abt::sar::PlannerBudget{}.default_margin, 3.0);
   EXPECT_EQ(c.settings.flight.max_inspection_steps, 12U);
   EXPECT_TRUE(c.settings.flight.end_at_confirmation);
   EXPECT_FALSE(abt::sar::FlightSettings{}.end_at_confirmation);
@@ -90,6 +93,8 @@ TEST(OnboardConfig, ErrorsNameTheFileLineAndKey) {
   };
   EXPECT_EQ(error("onboard:\n  step_deadline_ms: -5\n"),
             "node.yaml:2:21: onboard.step_deadline_ms: must be at least 1, got -5");
+  EXPECT_EQ(error("planner:\n  default_margin: -1\n"),
+            "node.yaml:2:19: planner.default_margin: must be >= 0, got -1");
   EXPECT_EQ(error("mode: survey\n"),
             "node.yaml:1:7: mode: unknown flight mode \"survey\"; expected mission, offboard or "
             "hybrid");

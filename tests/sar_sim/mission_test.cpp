@@ -417,6 +417,10 @@ TEST(Mission, BadSettingsAreNamed) {
               (void)abt::sar::run_mission(trial(), s, std::nullopt, "x", 1);
             }).find("step_episodes"),
             std::string::npos);
+  s = quick(FlightMode::offboard);
+  s.planner.default_margin = std::nan("");
+  EXPECT_EQ(error_of([&] { (void)abt::sar::run_mission(trial(), s, std::nullopt, "x", 1); }),
+            "mission.planner.default_margin: must be >= 0, got nan");
   EXPECT_NE(error_of([&] {
               (void)abt::sar::run_mission(trial(), quick(FlightMode::mission),
                                           Eigen::Vector2d{std::nan(""), 1.0}, "x", 1);

@@ -92,6 +92,9 @@ void FlightSettings::validate(std::string_view where) const {
   require(planner.max_depth > 0, where, "planner.max_depth", "must be at least 1");
   require(std::isfinite(planner.exploration) && planner.exploration >= 0.0, where,
           "planner.exploration", "must be >= 0, got " + detail::format_number(planner.exploration));
+  require(std::isfinite(planner.default_margin) && planner.default_margin >= 0.0, where,
+          "planner.default_margin",
+          "must be >= 0, got " + detail::format_number(planner.default_margin));
   require(planner.step_episodes > 0 || planner.step_wall.count() > 0, where,
           "planner.step_episodes", "a step needs an episode or a wall-clock budget");
   require(planner.boot_episodes > 0 || planner.boot_wall.count() > 0, where,

@@ -37,7 +37,7 @@ std::chrono::milliseconds read_ms(const Field& parent, std::string_view key,
 
 void read_planner(const Field& f, PlannerBudget& b) {
   f.only_keys({"boot_episodes", "step_episodes", "boot_wall_ms", "step_wall_ms", "exploration",
-               "particles", "max_depth", "paired_root"});
+               "particles", "max_depth", "paired_root", "default_margin"});
   b.boot_episodes = read_count(f, "boot_episodes", b.boot_episodes, true);
   b.step_episodes = read_count(f, "step_episodes", b.step_episodes, true);
   b.boot_wall = read_ms(f, "boot_wall_ms", b.boot_wall, true);
@@ -46,6 +46,7 @@ void read_planner(const Field& f, PlannerBudget& b) {
   b.particles = read_count(f, "particles", b.particles, false);
   b.max_depth = read_count(f, "max_depth", b.max_depth, false);
   if (const std::optional<Field> paired = f.get("paired_root")) b.paired_root = paired->as_bool();
+  f.number_into("default_margin", b.default_margin, non_negative, "must be >= 0");
   if (b.boot_episodes == 0 && b.boot_wall.count() == 0) {
     f.fail("the boot needs boot_episodes or boot_wall_ms above 0");
   }

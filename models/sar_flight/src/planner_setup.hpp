@@ -27,6 +27,7 @@ inline SolverOptions planner_options(const sar::PlannerBudget& budget, std::uint
   options.replenish_attempts_per_particle = 10;
   options.seed = seed;
   options.paired_root = budget.paired_root;
+  options.default_margin = budget.default_margin;
   return options;
 }
 

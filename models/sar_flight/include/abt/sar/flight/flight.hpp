@@ -61,6 +61,11 @@ struct PlannerBudget {
   /// random draws, so that a detour off the sweep is not chosen for the
   /// particles it happened to draw (docs/SAR.md, "Paired root episodes").
   bool paired_root = true;
+  /// With paired_root, offboard: the planner leaves the survey (the model's
+  /// default action, the sweep) only for a move whose paired episodes beat
+  /// it by this many standard errors (abt::SolverOptions::default_margin;
+  /// docs/SAR.md, "The survey as the default").
+  double default_margin = 3.0;
 };
 
 /// The settings of a flight mode, the same for the simulator and onboard.
