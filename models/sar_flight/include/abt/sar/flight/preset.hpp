@@ -53,7 +53,10 @@
 ///   - the solver pairs its root episodes (`PlannerBudget::paired_root`,
 ///     set by preset_budget below): every action's k-th episode starts from
 ///     the same particle with the same random draws, so that a detour off
-///     the sweep is not chosen for the particles it happened to draw.
+///     the sweep is not chosen for the particles it happened to draw; with
+///     the pairing the sweep is the default the planner keeps unless a
+///     move beats it by `PlannerBudget::default_margin` standard errors
+///     (the paper's preset, unpaired, takes the highest mean).
 
 #include <cstdint>
 #include <string_view>
